@@ -1,0 +1,184 @@
+"""Mass and stiffness matrices and load vectors (paper Eqs. 13-16).
+
+Every 2-D integral over the plate factorises into 1-D integrals because the
+trial functions are products phi_j = X_m(x) Y_n(y). With the 1-D moment
+matrices
+
+    A^(r,s)_mp = int_0^l X_m^(r) X_p^(s) dx,   B^(r,s)_nq = int_0^b Y_n^(r) Y_q^(s) dy,
+
+and the x index running slowest (Eq. 17), a 2-D integral of a product of
+derivatives is the Kronecker product ``kron(A^(r,s), B^(u,v))``.
+
+Mass (Eq. 14)::
+
+    M = rho h kron(A00, B00)
+
+Stiffness, ``form="ritz"``: the strain energy of the Kirchhoff plate,
+
+    U = D/2 int [w_xx^2 + w_yy^2 + 2 nu w_xx w_yy + 2 (1 - nu) w_xy^2] dA,
+
+gives the symmetric matrix::
+
+    K = D [kron(A22, B00) + kron(A00, B22) + nu (kron(A20, B02) + kron(A02, B20))
+           + 2 (1 - nu) kron(A11, B11)]
+
+This is Rayleigh-Ritz: only the clamped (essential) conditions must be met by
+the trial functions; the free-edge moment and shear conditions, which contain
+nu, are natural conditions approached as terms are added.
+
+Stiffness, ``form="galerkin"``: Eq. (15) read literally as the strong form
+``K_ij = D int phi_i nabla^4 phi_j dA``::
+
+    K = D [kron(A04, B00) + 2 kron(A02, B02) + kron(A00, B04)]
+
+It contains no nu and no twisting term; it is not symmetric (A02 is not:
+integrating by parts leaves the boundary term X_m X_p'(l)). It equals the Ritz
+form only if every trial function satisfies all the free-edge conditions,
+which products of beam functions do not (the x functions have
+X'' + nu X Y''/Y != 0 at x = l, the y functions are chordwise free-free
+*beams*, not plate edges). Its free-edge Kirchhoff shear and corner forces are
+missing: the result is a beam-like plate with rigidity D, stiffer in bending
+than the Ritz plate (the anticlastic relief is lost) and, for the torsion
+modes, without the 2 (1 - nu) w_xy^2 energy that dominates torsion. See
+``docs/decisions.md`` for the numbers.
+
+Loads (Eq. 16) and initial conditions (Eqs. 20-22) are all separable,
+``g(x, y) = gx(x) gy(y)``, so their projections are ``kron(int gx X, int gy Y)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial.legendre import leggauss
+
+from .basis import Basis1D, TensorBasis
+from .params import FORM_CHOICES, Plate, check_choice
+
+__all__ = ["Moments", "SystemMatrices", "assemble", "gauss_rule", "moments", "project"]
+
+
+def gauss_rule(order: int, length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [0, length] [m], each shape (order,)."""
+    t, w = leggauss(order)
+    return 0.5 * length * (t + 1.0), 0.5 * length * w
+
+
+@dataclass(frozen=True)
+class Moments:
+    """1-D moment matrices of one family.
+
+    Attributes
+    ----------
+    nodes, weights : ndarray, shape (q,)
+        Quadrature rule on [0, length] [m].
+    values : ndarray, shape (5, n, q)
+        Derivatives of order 0..4 at the nodes.
+    """
+
+    nodes: np.ndarray
+    weights: np.ndarray
+    values: np.ndarray
+
+    def matrix(self, r: int, s: int) -> np.ndarray:
+        """int f_m^(r) f_p^(s) ds, shape (n, n) [m^(1 - r - s)]."""
+        return (self.values[r] * self.weights) @ self.values[s].T
+
+    def integral(self, g: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+        """int g(s) f_m(s) ds, shape (n,)."""
+        return self.values[0] @ (self.weights * g(self.nodes))
+
+
+def moments(family: Basis1D, order: int | None = None) -> Moments:
+    """Quadrature data of a 1-D family (``order`` Gauss points; default from the family)."""
+    order = family.quadrature_order if order is None else order
+    s, w = gauss_rule(order, family.length)
+    values = np.stack([family(s, k) for k in range(5)])
+    return Moments(s, w, values)
+
+
+@dataclass(frozen=True)
+class SystemMatrices:
+    """The discrete equation of motion M d'' + K d = f (Eq. 13).
+
+    Attributes
+    ----------
+    plate : Plate
+        The plate the matrices describe.
+    basis : TensorBasis
+        Trial functions; N = basis.size.
+    form : {"ritz", "galerkin"}
+        Stiffness form.
+    M : ndarray, shape (N, N)
+        Mass matrix [kg] (per unit generalised coordinate squared).
+    K : ndarray, shape (N, N)
+        Stiffness matrix [N/m].
+    mx, my : Moments
+        1-D quadrature data of the span and chord families.
+    """
+
+    plate: Plate
+    basis: TensorBasis
+    form: str
+    M: np.ndarray
+    K: np.ndarray
+    mx: Moments
+    my: Moments
+
+    @property
+    def symmetric(self) -> bool:
+        """True when K is symmetric by construction (the Ritz form)."""
+        return self.form == "ritz"
+
+
+def assemble(plate: Plate, basis: TensorBasis, form: str = "ritz") -> SystemMatrices:
+    """Assemble M (Eq. 14) and K (Eq. 15, in the chosen ``form``).
+
+    Parameters
+    ----------
+    plate : Plate
+        Geometry and material.
+    basis : TensorBasis
+        Trial functions on [0, l] x [0, b].
+    form : {"ritz", "galerkin"}
+        Stiffness form; see the module docstring.
+
+    Returns
+    -------
+    SystemMatrices
+    """
+    check_choice("discretisation.form", form, FORM_CHOICES)
+    mx, my = moments(basis.x), moments(basis.y)
+    A = {(r, s): mx.matrix(r, s) for r, s in [(0, 0), (1, 1), (2, 2), (0, 2), (2, 0), (0, 4)]}
+    B = {(r, s): my.matrix(r, s) for r, s in [(0, 0), (1, 1), (2, 2), (0, 2), (2, 0), (0, 4)]}
+    D, nu = plate.flexural_rigidity, plate.poisson_ratio
+    M = plate.areal_density * np.kron(A[0, 0], B[0, 0])
+    if form == "ritz":
+        K = D * (
+            np.kron(A[2, 2], B[0, 0])
+            + np.kron(A[0, 0], B[2, 2])
+            + nu * (np.kron(A[2, 0], B[0, 2]) + np.kron(A[0, 2], B[2, 0]))
+            + 2.0 * (1.0 - nu) * np.kron(A[1, 1], B[1, 1])
+        )
+        K = 0.5 * (K + K.T)
+    else:
+        K = D * (
+            np.kron(A[0, 4], B[0, 0]) + 2.0 * np.kron(A[0, 2], B[0, 2]) + np.kron(A[0, 0], B[0, 4])
+        )
+    M = 0.5 * (M + M.T)
+    return SystemMatrices(plate, basis, form, M, K, mx, my)
+
+
+def project(
+    system: SystemMatrices,
+    gx: Callable[[np.ndarray], np.ndarray],
+    gy: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> np.ndarray:
+    """int gx(x) gy(y) phi_j dA for a separable field, shape (N,).
+
+    ``gy`` defaults to 1. Units: those of ``gx * gy`` times m^2.
+    """
+    fy = system.my.integral(gy if gy is not None else np.ones_like)
+    return np.kron(system.mx.integral(gx), fy)

@@ -1,0 +1,280 @@
+"""The ``dragonwing`` command line.
+
+Every subcommand reads an optional TOML configuration (``--config``), applies
+the flags on top, validates the result and prints a readable table, or one
+JSON object with ``--json``. Invalid input exits with status 2 and one line on
+stderr that names the parameter.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any, NoReturn
+
+import numpy as np
+
+from . import __version__
+from .config import dumps, load
+from .errors import ParameterError
+from .params import Config
+
+__all__ = ["main"]
+
+#: flag dest -> (section, key)
+FLAG_MAP: dict[str, tuple[str, str]] = {
+    "nx": ("discretisation", "nx"),
+    "ny": ("discretisation", "ny"),
+    "basis": ("discretisation", "basis"),
+    "form": ("discretisation", "form"),
+    "roots": ("discretisation", "roots"),
+    "projection": ("discretisation", "projection"),
+    "p0": ("load", "pressure"),
+    "t0": ("load", "duration"),
+    "weight": ("load", "include_weight"),
+    "vl": ("initial", "velocity_gradient"),
+    "wl": ("initial", "displacement_amplitude"),
+    "t_end": ("time", "end"),
+    "samples": ("time", "samples"),
+    "u0": ("air", "inflow_speed"),
+    "dt": ("air", "averaging_time"),
+    "chord": ("lift", "chord"),
+    "maxima": ("lift", "maxima"),
+    "static_baseline": ("lift", "static_method"),
+    "method": ("static", "method"),
+    "terms": ("static", "series_terms"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"dragonwing: error: {message}\n")
+
+
+def _bool(text: str) -> bool:
+    if text.lower() in ("true", "1", "yes", "on"):
+        return True
+    if text.lower() in ("false", "0", "no", "off"):
+        return False
+    raise argparse.ArgumentTypeError(f"invalid boolean value: {text!r} (true or false)")
+
+
+def resolve(args: argparse.Namespace) -> Config:
+    """The configuration: defaults, then ``--config``, then the flags."""
+    cfg = load(args.config) if getattr(args, "config", None) else Config()
+    updates: dict[str, dict[str, Any]] = {}
+    for dest, (section, key) in FLAG_MAP.items():
+        value = getattr(args, dest, None)
+        if value is not None:
+            updates.setdefault(section, {})[key] = value
+    return Config.from_dict(updates, cfg) if updates else cfg
+
+
+def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    """Plain fixed-width table."""
+
+    def cell(v: Any) -> str:
+        if isinstance(v, float):
+            return f"{v:.6g}"
+        return str(v)
+
+    text = [[cell(v) for v in row] for row in rows]
+    widths = [
+        max(len(h), *(len(r[i]) for r in text)) if text else len(h) for i, h in enumerate(headers)
+    ]
+    line = "  ".join(h.rjust(w) for h, w in zip(headers, widths, strict=True))
+    out = [line, "  ".join("-" * w for w in widths)]
+    out += ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in text]
+    return "\n".join(out)
+
+
+def format_pairs(pairs: Sequence[tuple[str, Any]]) -> str:
+    width = max(len(k) for k, _ in pairs)
+    return "\n".join(
+        f"{k.ljust(width)}  {v:.6g}" if isinstance(v, float) else f"{k.ljust(width)}  {v}"
+        for k, v in pairs
+    )
+
+
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+# --------------------------------------------------------------------------- commands
+
+
+def cmd_config(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
+    text = dumps(cfg, header="dragonwing configuration (SI units). Every key is optional.")
+    return {"config": cfg.to_dict()}, text
+
+
+def cmd_modes(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
+    from .model import build_modes
+
+    modes = build_modes(cfg.plate, cfg.discretisation)
+    n = min(args.count, modes.angular_frequencies.size)
+    data = {
+        "frequencies_hz": modes.frequencies_hz[:n],
+        "lambda": modes.lambdas[:n],
+        "mode_kind": list(modes.kinds[:n]),
+        "period_s": modes.periods_s[:n],
+        "basis": cfg.discretisation.basis,
+        "form": cfg.discretisation.form,
+        "nx": cfg.discretisation.nx,
+        "ny": cfg.discretisation.ny,
+    }
+    rows = [
+        (k + 1, float(modes.frequencies_hz[k]), float(modes.lambdas[k]), modes.kinds[k])
+        for k in range(n)
+    ]
+    d = cfg.discretisation
+    head = f"{d.basis} basis, {d.form} form, {d.nx} x {d.ny} terms"
+    return data, head + "\n" + format_table(["mode", "frequency [Hz]", "lambda [-]", "kind"], rows)
+
+
+def _static(cfg: Config):
+    from .model import static_solution
+
+    if cfg.static.method == "chang":
+        from .static_chang import solve_chang
+
+        return solve_chang(cfg.plate, cfg.load.pressure, cfg.static.series_terms)
+    return static_solution(cfg)
+
+
+def cmd_static(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
+    sol = _static(cfg)
+    data = {
+        "method": cfg.static.method,
+        "tip_deflection_m": sol.tip_deflection,
+        "span_integral_m2": sol.span_integral,
+        "pressure_pa": cfg.load.pressure,
+        "include_weight": cfg.load.include_weight,
+    }
+    if cfg.static.method == "ritz":
+        data |= {"basis": cfg.discretisation.basis, "form": cfg.discretisation.form}
+        data |= {"nx": cfg.discretisation.nx, "ny": cfg.discretisation.ny}
+    else:
+        data["series_terms"] = cfg.static.series_terms
+    pairs = [
+        ("method", data["method"]),
+        ("p0 [Pa]", cfg.load.pressure),
+        ("tip deflection w(l, b/2) [m]", data["tip_deflection_m"]),
+        ("span integral of w(x, b/2) [m^2]", data["span_integral_m2"]),
+    ]
+    return data, format_pairs(pairs)
+
+
+def cmd_impulse(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
+    from .model import build_modes, impulse_solution, static_solution
+
+    sol = impulse_solution(cfg)
+    p = cfg.plate
+    t = np.linspace(0.0, cfg.time.end, cfg.time.samples)
+    r = sol.response(p.length, p.width / 2, t)
+    w = r.displacement[:, 0]
+    k = int(np.argmax(w))
+    static_tip = static_solution(cfg).tip_deflection
+    period = float(build_modes(p, cfg.discretisation).periods_s[0])
+    data = {
+        "max_tip_deflection_m": float(w[k]),
+        "time_of_max_s": float(t[k]),
+        "static_tip_deflection_m": static_tip,
+        "dynamic_amplification": float(w[k] / static_tip) if static_tip != 0 else None,
+        "period_s": period,
+        "max_tip_velocity_m_s": float(np.max(r.velocity[:, 0])),
+        "pulse_duration_s": cfg.load.duration,
+        "window_end_s": cfg.time.end,
+        "samples": cfg.time.samples,
+    }
+    pairs = [
+        ("p0 [Pa]", cfg.load.pressure),
+        ("v_l [1/s]", cfg.initial.velocity_gradient),
+        ("pulse duration t0 [s]", cfg.load.duration),
+        ("window [s]", f"0 .. {cfg.time.end:g} ({cfg.time.samples} samples)"),
+        ("first natural period T [s]", period),
+        ("max tip deflection [m]", data["max_tip_deflection_m"]),
+        ("time of max [s]", data["time_of_max_s"]),
+        ("static tip deflection [m]", static_tip),
+        ("max / static [-]", data["dynamic_amplification"]),
+        ("max tip velocity [m/s]", data["max_tip_velocity_m_s"]),
+    ]
+    return data, format_pairs(pairs)
+
+
+COMMANDS: dict[str, tuple[Callable[[Config, argparse.Namespace], tuple[dict, str]], str]] = {
+    "config": (cmd_config, "print the complete configuration as TOML (defaults, file and flags)"),
+    "modes": (cmd_modes, "natural frequencies, lambda and mode kinds"),
+    "static": (cmd_static, "static deflection under q = p0 x / l"),
+    "impulse": (cmd_impulse, "response to the rectangular pulse (Phase I and II)"),
+}
+
+
+def _add_common(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("configuration")
+    g.add_argument("--config", metavar="FILE", help="TOML configuration file")
+    g.add_argument("--json", action="store_true", help="print one JSON object")
+    g.add_argument("--nx", type=int, help="N_l, terms along the span")
+    g.add_argument("--ny", type=int, help="N_b, terms along the chord")
+    g.add_argument("--basis", help="trial functions: beam, legendre")
+    g.add_argument("--form", help="stiffness form: ritz, galerkin")
+    g.add_argument("--roots", help="beam roots: exact, paper")
+    g.add_argument("--projection", help="initial-condition projection: mass, diagonal")
+    g.add_argument("--p0", type=float, help="load amplitude p0 [Pa]")
+    g.add_argument("--t0", type=float, help="pulse duration t0 [s]")
+    g.add_argument("--weight", type=_bool, metavar="BOOL", help="add rho h g to the load")
+    g.add_argument("--vl", type=float, help="initial velocity gradient v_l [1/s]")
+    g.add_argument("--wl", type=float, help="initial displacement amplitude w_l [1/m^2]")
+    g.add_argument("--t-end", dest="t_end", type=float, help="end of the observed window [s]")
+    g.add_argument("--samples", type=int, help="number of sample times in the window")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="dragonwing", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"dragonwing {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for name, (_, help_) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_, description=help_)
+        _add_common(p)
+        if name == "modes":
+            p.add_argument("--count", type=int, default=6, help="number of modes to print")
+        if name == "static":
+            p.add_argument("--method", help="static method: ritz, chang")
+            p.add_argument("--terms", type=int, help="terms of each Chang series")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # usage errors (one line, status 2), --help, --version
+        return exc.code if isinstance(exc.code, int) else 0
+    func = COMMANDS[args.command][0]
+    try:
+        cfg = resolve(args)
+        data, text = func(cfg, args)
+    except ParameterError as exc:
+        print(f"dragonwing: error: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(_jsonable(data), indent=2, allow_nan=False))
+    else:
+        print(text)
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,91 @@
+"""Reading and writing configurations as TOML, and atomic file output.
+
+A configuration file has one table per section of :class:`~dragonwing.params.Config`
+(``[plate]``, ``[load]``, ...); any key left out keeps its default. Unknown
+tables or keys are refused. ``dragonwing config`` prints the complete default
+file, with each key's meaning and unit as a comment.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import tomllib
+from dataclasses import fields
+from pathlib import Path
+from typing import Any
+
+from .errors import ParameterError
+from .params import SECTIONS, Config, field_docs
+
+__all__ = ["dumps", "load", "loads", "write_atomic"]
+
+
+def loads(text: str, base: Config | None = None) -> Config:
+    """Parse TOML text into a validated :class:`Config` on top of ``base``."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError("config", "TOML", f"valid TOML ({exc})") from None
+    return Config.from_dict(data, base)
+
+
+def load(path: str | os.PathLike, base: Config | None = None) -> Config:
+    """Read a TOML configuration file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ParameterError(
+            "--config", str(path), f"a readable TOML file ({exc.strerror})"
+        ) from None
+    return loads(text, base)
+
+
+def _value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise ParameterError("config value", v, "finite")
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    raise TypeError(f"cannot write {v!r} to TOML")
+
+
+def dumps(config: Config, header: str | None = None) -> str:
+    """Complete TOML text for ``config`` with a comment for every key."""
+    lines = []
+    if header:
+        lines += [f"# {line}" if line else "#" for line in header.splitlines()] + [""]
+    for name, cls in SECTIONS.items():
+        section = getattr(config, name)
+        docs = field_docs(name)
+        lines.append(f"[{name}]")
+        for f in fields(cls):
+            lines.append(f"{f.name} = {_value(getattr(section, f.name))}  # {docs[f.name]}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def write_atomic(path: str | os.PathLike, data: str | bytes) -> Path:
+    """Write ``data`` to ``path`` whole or not at all (temporary file, then rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    mode = "wb" if isinstance(data, bytes) else "w"
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8"})) as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path

@@ -1,0 +1,108 @@
+"""The paper's loads and initial conditions, and builders from a :class:`Config`.
+
+Physics (paper §3):
+
+* load during the pulse, Eq. (11) and Eq. (16)::
+
+      p(x, y) = p0 x / l  [+ rho h g when ``load.include_weight``]
+
+* initial state, Eq. (22)::
+
+      w(x, y, 0) = w_l (x^5 / l - 10 l x^3 + 20 l^2 x^2),   dw/dt(x, y, 0) = v_l x
+
+  projected on the basis either by the L2 (mass) projection
+  ``G d = int w phi`` with the Gram matrix G (``projection="mass"``), or by
+  Eqs. (20)-(21) as printed, ``d_j = int w phi_j / int phi_j^2``
+  (``projection="diagonal"``). The two agree when the basis is orthogonal
+  (beam functions with exact roots); for any other basis only the mass
+  projection is the best approximation of the initial field.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from .assembly import SystemMatrices, assemble, project
+from .basis import make_basis
+from .modes import Modes, solve_modes
+from .params import (
+    PROJECTION_CHOICES,
+    Config,
+    Discretisation,
+    InitialConditions,
+    Load,
+    Plate,
+    check_choice,
+)
+from .static import StaticSolution, solve_static
+from .transient import ImpulseSolution, solve_impulse
+
+__all__ = [
+    "build_modes",
+    "build_system",
+    "impulse_solution",
+    "initial_vectors",
+    "load_vector",
+    "static_solution",
+]
+
+
+@lru_cache(maxsize=32)
+def build_system(plate: Plate, discretisation: Discretisation) -> SystemMatrices:
+    """Assemble M and K for a plate and discretisation (cached: both are frozen)."""
+    basis = make_basis(
+        discretisation.basis,
+        plate.length,
+        plate.width,
+        discretisation.nx,
+        discretisation.ny,
+        discretisation.roots,
+    )
+    return assemble(plate, basis, discretisation.form)
+
+
+@lru_cache(maxsize=32)
+def build_modes(plate: Plate, discretisation: Discretisation) -> Modes:
+    """Modal decomposition for a plate and discretisation (cached)."""
+    return solve_modes(build_system(plate, discretisation))
+
+
+def load_vector(system: SystemMatrices, load: Load) -> np.ndarray:
+    """f_j = int (p0 x / l [+ rho h g]) phi_j dA [N], shape (N,) (Eq. 16)."""
+    plate = system.plate
+    f = project(system, lambda x: load.pressure * x / plate.length)
+    if load.include_weight:
+        f = f + project(system, lambda x: np.full_like(x, plate.areal_density * load.gravity))
+    return f
+
+
+def initial_vectors(
+    system: SystemMatrices, initial: InitialConditions, projection: str = "mass"
+) -> tuple[np.ndarray, np.ndarray]:
+    """Basis coefficients d(0) [m] and d'(0) [m/s] of the initial state of Eq. (22)."""
+    check_choice("discretisation.projection", projection, PROJECTION_CHOICES)
+    l = system.plate.length
+    wl, vl = initial.displacement_amplitude, initial.velocity_gradient
+    rw = project(system, lambda x: wl * (x**5 / l - 10 * l * x**3 + 20 * l**2 * x**2))
+    rv = project(system, lambda x: vl * x)
+    G = system.M / system.plate.areal_density
+    if projection == "mass":
+        return np.linalg.solve(G, rw), np.linalg.solve(G, rv)
+    diag = np.diag(G)
+    return rw / diag, rv / diag
+
+
+def static_solution(config: Config) -> StaticSolution:
+    """Ritz static deflection under the configured load, K d = f."""
+    system = build_system(config.plate, config.discretisation)
+    return solve_static(system, load_vector(system, config.load))
+
+
+def impulse_solution(config: Config) -> ImpulseSolution:
+    """Exact modal response to the configured pulse and initial state."""
+    modes = build_modes(config.plate, config.discretisation)
+    system = modes.system
+    d0, v0 = initial_vectors(system, config.initial, config.discretisation.projection)
+    return solve_impulse(modes, load_vector(system, config.load), config.load.duration, d0, v0)

@@ -1,0 +1,156 @@
+"""Natural frequencies and mode shapes of K v = omega^2 M v.
+
+For ``form="ritz"`` the pencil is symmetric-definite and is solved with
+:func:`scipy.linalg.eigh` (M-orthonormal vectors). For ``form="galerkin"`` K is
+not symmetric; the general eigensolver is used, the eigenvalues are checked to
+be real and positive, and the modal decomposition uses the left eigenvectors
+through ``(M V)^-1``, which equals ``V^T`` in the symmetric case.
+
+The dimensionless frequency parameter is ``lambda = omega l^2 sqrt(rho h / D)``
+(Leissa 1969). A mode is classed ``"bending"`` when most of its kinetic energy
+is in functions even about the mid-chord y = b/2, ``"torsion"`` when most is
+in odd ones (the two classes decouple exactly for the symmetric plate).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from .assembly import SystemMatrices
+from .errors import ParameterError
+
+__all__ = ["Modes", "solve_modes"]
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Modal decomposition of the discrete plate.
+
+    Attributes
+    ----------
+    system : SystemMatrices
+        The matrices decomposed.
+    angular_frequencies : ndarray, shape (N,)
+        omega_k [rad/s], ascending.
+    vectors : ndarray, shape (N, N)
+        Column k holds the basis coefficients of mode k, normalised so that
+        v_k^T M v_k = 1 [kg^-1/2].
+    left : ndarray, shape (N, N)
+        (M V)^-1: the modal force is ``left @ f`` and the modal coordinates of
+        a coefficient vector d are ``left @ (M @ d)``.
+    """
+
+    system: SystemMatrices
+    angular_frequencies: np.ndarray
+    vectors: np.ndarray
+    left: np.ndarray
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """omega_k / (2 pi) [Hz], shape (N,)."""
+        return self.angular_frequencies / (2.0 * np.pi)
+
+    @property
+    def periods_s(self) -> np.ndarray:
+        """Natural periods 2 pi / omega_k [s], shape (N,)."""
+        return 2.0 * np.pi / self.angular_frequencies
+
+    @property
+    def lambdas(self) -> np.ndarray:
+        """omega_k l^2 sqrt(rho h / D) [-], shape (N,)."""
+        return self.angular_frequencies / self.system.plate.frequency_scale
+
+    @property
+    def torsion_fraction(self) -> np.ndarray:
+        """Share of each mode's kinetic energy in chordwise-odd functions, shape (N,)."""
+        odd = self.system.basis.chord_parity() < 0
+        V, M = self.vectors, self.system.M
+        Vo = np.where(odd[:, None], V, 0.0)
+        total = np.einsum("ik,ij,jk->k", V, M, V)
+        return np.einsum("ik,ij,jk->k", Vo, M, Vo) / total
+
+    @property
+    def kinds(self) -> tuple[str, ...]:
+        """ "bending" or "torsion" for each mode (symmetry in y)."""
+        return tuple("torsion" if f > 0.5 else "bending" for f in self.torsion_fraction)
+
+
+def _parity_blocks(system: SystemMatrices) -> list[np.ndarray]:
+    """Index sets of the chordwise-even and -odd functions, if K and M decouple them."""
+    parity = system.basis.chord_parity()
+    even, odd = np.flatnonzero(parity > 0), np.flatnonzero(parity < 0)
+    if even.size + odd.size == parity.size and even.size and odd.size:
+        coupling = max(
+            np.abs(A[np.ix_(even, odd)]).max() + np.abs(A[np.ix_(odd, even)]).max()
+            for A in (system.K / np.abs(system.K).max(), system.M / np.abs(system.M).max())
+        )
+        if coupling < 1e-12:
+            return [even, odd]
+    return [np.arange(parity.size)]
+
+
+def _solve_block(system: SystemMatrices, K: np.ndarray, M: np.ndarray):
+    if system.symmetric:
+        return sla.eigh(K, M)
+    lam, V = sla.eig(K, M)
+    complex_ = np.abs(lam.imag) > 1e-9 * np.abs(lam)
+    if np.any(complex_):
+        raise ParameterError(
+            "discretisation.form",
+            system.form,
+            f"'ritz' for this discretisation (nx={system.basis.x.n}, ny={system.basis.y.n}): "
+            f"the non-self-adjoint Galerkin pencil of Eq. (15) has {int(complex_.sum())} "
+            "complex eigenvalues here; use fewer terms or form='ritz'",
+        )
+    order = np.argsort(lam.real)
+    lam, V = lam.real[order], V.real[:, order]
+    V = V / np.sqrt(np.einsum("ik,ij,jk->k", V, M, V))
+    return lam, V
+
+
+def solve_modes(system: SystemMatrices) -> Modes:
+    """Solve K v = omega^2 M v.
+
+    Parameters
+    ----------
+    system : SystemMatrices
+        Assembled matrices (not modified).
+
+    Returns
+    -------
+    Modes
+
+    Raises
+    ------
+    ParameterError
+        If the Galerkin pencil has complex or non-positive eigenvalues for
+        this discretisation.
+    """
+    M, K = system.M, system.K
+    n = M.shape[0]
+    eigvals = np.empty(n)
+    V = np.zeros((n, n))
+    blocks = _parity_blocks(system)
+    start = 0
+    for idx in blocks:
+        lam, vec = _solve_block(system, K[np.ix_(idx, idx)], M[np.ix_(idx, idx)])
+        eigvals[start : start + idx.size] = lam
+        V[idx, start : start + idx.size] = vec
+        start += idx.size
+    order = np.argsort(eigvals, kind="stable")
+    eigvals, V = eigvals[order], V[:, order]
+    if system.symmetric:
+        left = V.T.copy()
+    else:
+        left = np.linalg.inv(M @ V)
+    if eigvals[0] <= 0.0:
+        raise ParameterError("discretisation", system.form, "a positive definite stiffness")
+    # Fix the sign of each vector: largest coefficient positive.
+    idx = np.argmax(np.abs(V), axis=0)
+    signs = np.sign(V[idx, np.arange(V.shape[1])])
+    V = V * signs
+    left = left * signs[:, None]
+    return Modes(system, np.sqrt(eigvals), V, left)

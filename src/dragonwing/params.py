@@ -1,0 +1,424 @@
+"""Model parameters as frozen, validated dataclasses.
+
+Every quantity is in SI units. Each section of the configuration is one
+dataclass; :class:`Config` bundles them. Variants are made with
+:func:`dataclasses.replace` (``replace(cfg.plate, thickness=1e-3)``), which
+re-runs the validation.
+
+The defaults are the paper's values (Impact Dynamics of a Dragonfly Wing, §5):
+l = 0.030 m, b = 0.009 m, h = 5e-4 m, rho = 1200 kg/m^3, E = 7.8 GPa,
+nu = 0.3, rho0 = 1.29 kg/m^3, w_l = 0. The paper leaves open N_l, N_b, u0,
+Delta t, t0 for the tables and the observation window; the defaults chosen for
+those are documented at each field and in ``docs/decisions.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields
+from typing import Any, Literal
+
+from .errors import ParameterError
+
+__all__ = [
+    "SECTIONS",
+    "Air",
+    "Config",
+    "Discretisation",
+    "InitialConditions",
+    "Lift",
+    "Load",
+    "Plate",
+    "Static",
+    "TimeWindow",
+    "check_choice",
+]
+
+Check = Callable[[str, Any], Any]
+
+#: Largest number of terms per direction accepted by the discretisation.
+MAX_TERMS = 60
+
+
+def check_choice(name: str, value: Any, choices: Mapping[str, Any] | tuple[str, ...]) -> str:
+    """Return ``value`` if it is one of ``choices``, else raise :class:`ParameterError`."""
+    valid = tuple(choices)
+    if not isinstance(value, str) or value not in valid:
+        raise ParameterError(name, value, "one of " + ", ".join(repr(c) for c in valid))
+    return value
+
+
+def _real(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(name, value, "a real number")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(name, value, "a finite number")
+    return value
+
+
+def positive(name: str, value: Any) -> float:
+    value = _real(name, value)
+    if value <= 0.0:
+        raise ParameterError(name, value, "> 0")
+    return value
+
+
+def nonnegative(name: str, value: Any) -> float:
+    value = _real(name, value)
+    if value < 0.0:
+        raise ParameterError(name, value, ">= 0")
+    return value
+
+
+def real(name: str, value: Any) -> float:
+    return _real(name, value)
+
+
+def open_interval(lo: float, hi: float) -> Check:
+    def check(name: str, value: Any) -> float:
+        value = _real(name, value)
+        if not lo < value < hi:
+            raise ParameterError(name, value, f"in the open interval ({lo:g}, {hi:g})")
+        return value
+
+    return check
+
+
+def integer(lo: int, hi: int) -> Check:
+    def check(name: str, value: Any) -> int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParameterError(name, value, f"an integer from {lo} to {hi}")
+        if not lo <= value <= hi:
+            raise ParameterError(name, value, f"an integer from {lo} to {hi}")
+        return int(value)
+
+    return check
+
+
+def boolean(name: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ParameterError(name, value, "true or false")
+    return value
+
+
+def choice(*choices: str) -> Check:
+    def check(name: str, value: Any) -> str:
+        return check_choice(name, value, choices)
+
+    check.choices = choices  # type: ignore[attr-defined]
+    return check
+
+
+def _f(default: Any, check: Check, doc: str) -> Any:
+    return field(default=default, metadata={"check": check, "doc": doc})
+
+
+class _Section:
+    """Mixin: validate and coerce every field from its metadata."""
+
+    section: str = ""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):  # type: ignore[arg-type]
+            check = f.metadata.get("check")
+            if check is not None:
+                value = check(f"{self.section}.{f.name}", getattr(self, f.name))
+                object.__setattr__(self, f.name, value)
+        self._check_relations()
+
+    def _check_relations(self) -> None:
+        """Cross-field checks; overridden where needed."""
+
+
+@dataclass(frozen=True)
+class Plate(_Section):
+    """Geometry and material of the cantilever plate (clamped at x = 0).
+
+    Attributes
+    ----------
+    length : float
+        Span l [m], along x, clamped at x = 0 and free at x = l.
+    width : float
+        Chord b [m], along y; both edges y = 0 and y = b are free.
+    thickness : float
+        Thickness h [m].
+    youngs_modulus : float
+        Young's modulus E [Pa].
+    poisson_ratio : float
+        Poisson's ratio nu [-], in (-1, 0.5).
+    density : float
+        Mass density rho [kg/m^3].
+    """
+
+    section = "plate"
+    length: float = _f(0.030, positive, "span l [m]")
+    width: float = _f(0.009, positive, "chord b [m]")
+    thickness: float = _f(5e-4, positive, "thickness h [m]")
+    youngs_modulus: float = _f(7.8e9, positive, "Young's modulus E [Pa]")
+    poisson_ratio: float = _f(0.3, open_interval(-1.0, 0.5), "Poisson's ratio nu [-]")
+    density: float = _f(1200.0, positive, "density rho [kg/m^3]")
+
+    @property
+    def flexural_rigidity(self) -> float:
+        """D = E h^3 / (12 (1 - nu^2)) [N m]."""
+        return self.youngs_modulus * self.thickness**3 / (12.0 * (1.0 - self.poisson_ratio**2))
+
+    @property
+    def areal_density(self) -> float:
+        """Mass per unit area rho h [kg/m^2]."""
+        return self.density * self.thickness
+
+    @property
+    def frequency_scale(self) -> float:
+        """sqrt(D / (rho h)) / l^2 [rad/s]: omega = lambda * frequency_scale."""
+        return math.sqrt(self.flexural_rigidity / self.areal_density) / self.length**2
+
+
+@dataclass(frozen=True)
+class Load(_Section):
+    """Rectangular pressure pulse p(x, y, t) = p0 x / l for 0 <= t <= t0 (paper Eq. 11).
+
+    Attributes
+    ----------
+    pressure : float
+        Load amplitude p0 = q0 [Pa] at the tip x = l.
+    duration : float
+        Pulse duration t0 [s]. The paper's Tables 1-2 do not state it; the
+        default 0.01 s keeps the load on through the default window (a
+        step load), see ``docs/decisions.md``.
+    include_weight : bool
+        Add the plate weight rho h g to the load, as printed in Eq. (16).
+        Off by default: Tables 1 and 2 agree in cells that only coincide
+        without it (``docs/decisions.md``).
+    gravity : float
+        Gravitational acceleration g [m/s^2] used when ``include_weight``.
+    """
+
+    section = "load"
+    pressure: float = _f(5.0, real, "load amplitude p0 [Pa]")
+    duration: float = _f(0.01, nonnegative, "pulse duration t0 [s]")
+    include_weight: bool = _f(False, boolean, "add rho h g to the load (Eq. 16)")
+    gravity: float = _f(9.81, real, "gravitational acceleration g [m/s^2]")
+
+
+@dataclass(frozen=True)
+class InitialConditions(_Section):
+    """Initial state of Eq. (22): w(x, y, 0) = w_l (x^5/l - 10 l x^3 + 20 l^2 x^2), dw/dt = v_l x.
+
+    Attributes
+    ----------
+    displacement_amplitude : float
+        w_l [1/m^2], so that w is in metres (the paper sets w_l = 0).
+    velocity_gradient : float
+        v_l [1/s]: the initial velocity is v_l x [m/s].
+    """
+
+    section = "initial"
+    displacement_amplitude: float = _f(0.0, real, "w_l [1/m^2]")
+    velocity_gradient: float = _f(0.02, real, "v_l [1/s]")
+
+
+@dataclass(frozen=True)
+class Air(_Section):
+    """Air properties for the quasi-steady lift (paper §4).
+
+    Attributes
+    ----------
+    density : float
+        Air density rho0 [kg/m^3].
+    inflow_speed : float
+        Incoming-flow speed u0 [m/s]; never given by the paper. The default is
+        the least-squares fit to Tables 1-2 (``docs/decisions.md``).
+    averaging_time : float
+        Delta t [s] of the average velocities v_s = w_s / Delta t and
+        v = w_m / Delta t (Eqs. 28-29); never given by the paper. It scales
+        L_s and L_m but cancels in xi.
+    """
+
+    section = "air"
+    density: float = _f(1.29, positive, "air density rho0 [kg/m^3]")
+    inflow_speed: float = _f(1.0, positive, "incoming-flow speed u0 [m/s]")
+    averaging_time: float = _f(1e-3, positive, "Delta t of Eqs. 28-29 [s]")
+
+
+BASIS_CHOICES = ("beam", "legendre")
+FORM_CHOICES = ("ritz", "galerkin")
+ROOTS_CHOICES = ("exact", "paper")
+PROJECTION_CHOICES = ("mass", "diagonal")
+
+
+@dataclass(frozen=True)
+class Discretisation(_Section):
+    """Assumed-modes discretisation (paper Eqs. 12-19).
+
+    Attributes
+    ----------
+    nx : int
+        N_l, number of terms along the span x.
+    ny : int
+        N_b, number of terms along the chord y.
+    basis : {"beam", "legendre"}
+        Trial functions: the paper's beam functions (Eqs. 18-19) or
+        orthogonal polynomials.
+    form : {"ritz", "galerkin"}
+        Stiffness matrix: energy form with Poisson and twisting terms, or
+        Eq. (15) read as the integral of phi_i times the biharmonic of phi_j.
+    roots : {"exact", "paper"}
+        Beam-function eigenvalues: solved characteristic equations, or the
+        paper's 5-6 digit constants and asymptotic roots.
+    projection : {"mass", "diagonal"}
+        Initial conditions: L2 (mass-matrix) projection, or Eqs. (20)-(21)
+        as printed (divide by the integral of phi_j^2). They coincide for an
+        orthogonal basis.
+    """
+
+    section = "discretisation"
+    nx: int = _f(10, integer(1, MAX_TERMS), "N_l, terms along the span")
+    ny: int = _f(10, integer(1, MAX_TERMS), "N_b, terms along the chord")
+    basis: Literal["beam", "legendre"] = _f("beam", choice(*BASIS_CHOICES), "trial functions")
+    form: Literal["ritz", "galerkin"] = _f("ritz", choice(*FORM_CHOICES), "stiffness form")
+    roots: Literal["exact", "paper"] = _f("exact", choice(*ROOTS_CHOICES), "beam roots")
+    projection: Literal["mass", "diagonal"] = _f(
+        "mass", choice(*PROJECTION_CHOICES), "initial-condition projection"
+    )
+
+
+@dataclass(frozen=True)
+class TimeWindow(_Section):
+    """Observation window 0 <= t <= end, sampled at ``samples`` equally spaced times.
+
+    Attributes
+    ----------
+    end : float
+        End of the window t_end [s].
+    samples : int
+        Number of sample times, including both ends.
+    """
+
+    section = "time"
+    end: float = _f(0.01, positive, "end of the observed window [s]")
+    samples: int = _f(4001, integer(2, 2_000_001), "number of sample times")
+
+
+CHORD_CHOICES = ("midchord", "chord_average")
+MAXIMA_CHOICES = ("pointwise", "integral", "combined", "displacement")
+STATIC_METHOD_CHOICES = ("ritz", "chang")
+
+
+@dataclass(frozen=True)
+class Lift(_Section):
+    """Readings of the lift ratio xi (Eq. 30); see :mod:`dragonwing.lift`.
+
+    Attributes
+    ----------
+    chord : {"midchord", "chord_average"}
+        Where w is taken across the chord: on the line y = b/2, or averaged over y.
+    maxima : {"pointwise", "integral", "combined", "displacement"}
+        How w_m and its rate are formed (see :data:`dragonwing.lift.MAXIMA`).
+    static_method : {"ritz", "chang"}
+        Source of the static baseline w_s.
+    """
+
+    section = "lift"
+    chord: Literal["midchord", "chord_average"] = _f(
+        "midchord", choice(*CHORD_CHOICES), "chordwise reading of w"
+    )
+    maxima: Literal["pointwise", "integral", "combined", "displacement"] = _f(
+        "pointwise", choice(*MAXIMA_CHOICES), "reading of the maxima in Eq. 30"
+    )
+    static_method: Literal["ritz", "chang"] = _f(
+        "ritz", choice(*STATIC_METHOD_CHOICES), "static baseline"
+    )
+    span_points: int = _f(201, integer(3, 10_001), "points along the span")
+
+
+@dataclass(frozen=True)
+class Static(_Section):
+    """Static solver options.
+
+    Attributes
+    ----------
+    method : {"ritz", "chang"}
+        Ritz solution K d = f, or Chang's (1980) superposition series.
+    series_terms : int
+        Number of terms in each of Chang's series.
+    """
+
+    section = "static"
+    method: Literal["ritz", "chang"] = _f("ritz", choice(*STATIC_METHOD_CHOICES), "static method")
+    series_terms: int = _f(40, integer(1, 400), "terms of each Chang series")
+
+
+#: Configuration sections by TOML table name.
+SECTIONS: dict[str, type] = {
+    "plate": Plate,
+    "load": Load,
+    "initial": InitialConditions,
+    "air": Air,
+    "discretisation": Discretisation,
+    "time": TimeWindow,
+    "lift": Lift,
+    "static": Static,
+}
+
+
+@dataclass(frozen=True)
+class Config:
+    """A complete, validated configuration: one instance of each section."""
+
+    plate: Plate = field(default_factory=Plate)
+    load: Load = field(default_factory=Load)
+    initial: InitialConditions = field(default_factory=InitialConditions)
+    air: Air = field(default_factory=Air)
+    discretisation: Discretisation = field(default_factory=Discretisation)
+    time: TimeWindow = field(default_factory=TimeWindow)
+    lift: Lift = field(default_factory=Lift)
+    static: Static = field(default_factory=Static)
+
+    def __post_init__(self) -> None:
+        for name, cls in SECTIONS.items():
+            if not isinstance(getattr(self, name), cls):
+                raise ParameterError(name, getattr(self, name), f"a {cls.__name__} instance")
+
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        """Plain nested dict ``{section: {key: value}}``."""
+        return {
+            name: {f.name: getattr(getattr(self, name), f.name) for f in fields(cls)}
+            for name, cls in SECTIONS.items()
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], base: Config | None = None) -> Config:
+        """Build a configuration from ``{section: {key: value}}`` on top of ``base``.
+
+        Raises
+        ------
+        ParameterError
+            On an unknown section or key, or an invalid value.
+        """
+        from dataclasses import replace
+
+        base = base if base is not None else cls()
+        updates: dict[str, Any] = {}
+        for section, values in data.items():
+            if section not in SECTIONS:
+                raise ParameterError(
+                    "config section", section, "one of " + ", ".join(repr(s) for s in SECTIONS)
+                )
+            if not isinstance(values, Mapping):
+                raise ParameterError(section, values, "a table of key = value pairs")
+            known = {f.name for f in fields(SECTIONS[section])}
+            for key in values:
+                if key not in known:
+                    raise ParameterError(
+                        f"{section} key", key, "one of " + ", ".join(repr(k) for k in sorted(known))
+                    )
+            updates[section] = replace(getattr(base, section), **dict(values))
+        return replace(base, **updates)
+
+
+def field_docs(section: str) -> dict[str, str]:
+    """One-line description of each key of a section, for the default TOML."""
+    return {f.name: f.metadata.get("doc", "") for f in fields(SECTIONS[section])}

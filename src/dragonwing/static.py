@@ -1,0 +1,63 @@
+"""Static deflection by the assumed-modes (Ritz) method: K d = f.
+
+Under q = q0 x / l (paper Eq. 1, with q0 = p0 as in §5), optionally plus the
+plate weight. :func:`solve_static` takes assembled matrices and a load vector
+and returns a :class:`StaticSolution`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import SystemMatrices, gauss_rule
+
+__all__ = ["StaticSolution", "solve_static"]
+
+
+@dataclass(frozen=True)
+class StaticSolution:
+    """Static deflection w_s(x, y) = sum_j phi_j(x, y) d_j.
+
+    Attributes
+    ----------
+    system : SystemMatrices
+        The discretisation.
+    coefficients : ndarray, shape (N,)
+        d [m].
+    """
+
+    system: SystemMatrices
+    coefficients: np.ndarray
+
+    def deflection(self, x, y) -> np.ndarray:
+        """w_s [m] at the point pairs (x, y) [m], broadcast shape."""
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        return (self.system.basis.values(x, y) @ self.coefficients).reshape(x.shape)
+
+    @property
+    def tip_deflection(self) -> float:
+        """w_s(l, b/2) [m]."""
+        p = self.system.plate
+        return float(self.deflection(p.length, p.width / 2))
+
+    @property
+    def span_integral(self) -> float:
+        """int_0^l w_s(x, b/2) dx [m^2], by Gauss quadrature."""
+        p = self.system.plate
+        x, w = gauss_rule(self.system.mx.nodes.size, p.length)
+        return float(w @ self.deflection(x, p.width / 2))
+
+
+def solve_static(system: SystemMatrices, force: np.ndarray) -> StaticSolution:
+    """Solve K d = f.
+
+    Parameters
+    ----------
+    system : SystemMatrices
+        Assembled matrices.
+    force : ndarray, shape (N,)
+        Load vector f [N] (Eq. 16).
+    """
+    return StaticSolution(system, np.linalg.solve(system.K, force))
