@@ -50,8 +50,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
+import scipy.linalg as sla
 from numpy.polynomial.legendre import leggauss
 
 from .basis import Basis1D, TensorBasis
@@ -131,6 +133,26 @@ class SystemMatrices:
     def symmetric(self) -> bool:
         """True when K is symmetric by construction (the Ritz form)."""
         return self.form == "ritz"
+
+    @cached_property
+    def _stiffness_factor(self):
+        if self.symmetric:
+            return sla.cho_factor(self.K)
+        return sla.lu_factor(self.K)
+
+    @cached_property
+    def _mass_factor(self):
+        return sla.cho_factor(self.M)
+
+    def solve_stiffness(self, rhs: np.ndarray) -> np.ndarray:
+        """K^-1 rhs by a cached Cholesky (ritz) or LU (galerkin) factor; rhs (N,) or (N, k)."""
+        if self.symmetric:
+            return sla.cho_solve(self._stiffness_factor, rhs)
+        return sla.lu_solve(self._stiffness_factor, rhs)
+
+    def solve_mass(self, rhs: np.ndarray) -> np.ndarray:
+        """M^-1 rhs with a cached Cholesky factor; rhs shape (N,) or (N, k)."""
+        return sla.cho_solve(self._mass_factor, rhs)
 
 
 def assemble(plate: Plate, basis: TensorBasis, form: str = "ritz") -> SystemMatrices:

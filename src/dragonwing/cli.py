@@ -8,18 +8,27 @@ stderr that names the parameter.
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
-from collections.abc import Callable, Sequence
-from typing import Any, NoReturn
+import os
 
-import numpy as np
+# dragonwing's matrices are small (N <= a few thousand): multi-threaded BLAS only adds
+# synchronisation cost there, and on a loaded 2-core machine it is 10-100x slower.
+# Set before numpy is first imported; an explicit user setting wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from . import __version__
-from .config import dumps, load
-from .errors import ParameterError
-from .params import Config
+import argparse  # noqa: E402
+import json  # noqa: E402
+import sys  # noqa: E402
+from collections.abc import Callable, Sequence  # noqa: E402
+from typing import Any, NoReturn  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from . import __version__  # noqa: E402
+from .config import dumps, load  # noqa: E402
+from .errors import ParameterError  # noqa: E402
+from .lift import MAXIMA  # noqa: E402
+from .params import Config  # noqa: E402
 
 __all__ = ["main"]
 
@@ -214,11 +223,117 @@ def cmd_impulse(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
     return data, format_pairs(pairs)
 
 
+def cmd_lift(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
+    from .lift import compute_lift
+
+    r = compute_lift(cfg)
+    k = int(np.argmax(r.lift))
+    data = {
+        "xi": r.xi,
+        "lift_static_N": r.lift_static,
+        "lift_max_N": r.lift_max,
+        "lift_peak_N": float(r.lift[k]),
+        "time_of_lift_peak_s": float(r.times[k]),
+        "u0_m_s": r.inflow_speed,
+        "dt_s": r.averaging_time,
+        "chord": r.chord,
+        "maxima": r.maxima,
+        "static_method": r.static_method,
+        "int_wm_m2": r.int_wm,
+        "int_vm_m2_s": r.int_vm,
+        "int_ws_m2": r.int_ws,
+        "pressure_pa": cfg.load.pressure,
+        "velocity_gradient_1_s": cfg.initial.velocity_gradient,
+    }
+    pairs = [
+        ("p0 [Pa] / v_l [1/s]", f"{cfg.load.pressure:g} / {cfg.initial.velocity_gradient:g}"),
+        ("u0 [m/s] / Delta t [s]", f"{r.inflow_speed:g} / {r.averaging_time:g}"),
+        ("readings", f"chord={r.chord}, maxima={r.maxima}, static={r.static_method}"),
+        ("static lift L_s (Eq. 28) [N]", r.lift_static),
+        ("maximum lift L_m (Eq. 29) [N]", r.lift_max),
+        ("lift ratio xi (Eq. 30) [-]", r.xi),
+        ("peak of L(t) (Eq. 31) [N]", data["lift_peak_N"]),
+        ("time of peak L(t) [s]", data["time_of_lift_peak_s"]),
+    ]
+    return data, format_pairs(pairs)
+
+
+def cmd_reproduce(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
+    from .paper.report import reproduce
+
+    res = reproduce(args.out, cfg)
+    data = {
+        "out_dir": str(res.out_dir),
+        "files": [str(p) for p in res.files],
+        "seconds": res.seconds,
+        **res.summary,
+    }
+    rows = [
+        (f"Table {n}", f"{r['pressure']:g}", f"{r['velocity_gradient']:g}",
+         f"{r['xi_paper']:.4f}", f"{r['xi_model']:.4f}", f"{100 * r['rel_error']:+.2f} %")
+        for n, key in ((1, "table1"), (2, "table2")) for r in res.summary[key]
+    ]  # fmt: skip
+    text = format_table(["table", "p0 [Pa]", "v_l [1/s]", "xi paper", "xi model", "error"], rows)
+    text += f"\n\nwrote {len(res.files)} files to {res.out_dir} (report.md, report.html)"
+    return data, text
+
+
+def cmd_convergence(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
+    from . import convergence
+
+    reference = None
+    if args.fem:
+        try:
+            reference = convergence.fem_reference(cfg.plate)
+        except ImportError:
+            raise ParameterError(
+                "--fem", True, "used with the 'fem' extra installed (pip install '.[fem]')"
+            ) from None
+    study = convergence.compute(cfg.plate, reference=reference)
+    rows = study.rows()
+    against = "reference" if reference is not None else "best"
+    table = []
+    for r in rows:
+        errs = [r[k] for k in r if k.startswith("err_")]
+        if reference is not None:
+            errs = [r.get("ref_" + k[4:], None) for k in r if k.startswith("err_")]
+        finite = [abs(e) for e in errs if e is not None and np.isfinite(e)]
+        table.append((
+            r["basis"], r["form"], f"{r['nx']} x {r['ny']}",
+            *(f"{r[f'f{k}_hz']:.3f}" if r[f"f{k}_hz"] is not None else "-" for k in range(1, 7)),
+            f"{r['tip_m']:.6e}" if r["tip_m"] is not None else "-",
+            f"{max(finite):.1e}" if finite else "-",
+        ))  # fmt: skip
+    headers = ["basis", "form", "terms", *(f"f{k} [Hz]" for k in range(1, 7)), "tip [m]"]
+    text = format_table([*headers, f"max rel err vs {against}"], table)
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import io
+
+        from .config import write_atomic
+
+        ax = convergence.plot(study, against=against)
+        buf = io.BytesIO()
+        ax.figure.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+        write_atomic(args.plot, buf.getvalue())
+        text += f"\n\nfigure written to {args.plot}"
+    data = {"rows": rows, "against": against, "reference": reference}
+    return data, text
+
+
 COMMANDS: dict[str, tuple[Callable[[Config, argparse.Namespace], tuple[dict, str]], str]] = {
     "config": (cmd_config, "print the complete configuration as TOML (defaults, file and flags)"),
     "modes": (cmd_modes, "natural frequencies, lambda and mode kinds"),
     "static": (cmd_static, "static deflection under q = p0 x / l"),
     "impulse": (cmd_impulse, "response to the rectangular pulse (Phase I and II)"),
+    "lift": (cmd_lift, "quasi-steady lift L(t), L_s, L_m and the ratio xi (Eqs. 24-31)"),
+    "convergence": (
+        cmd_convergence,
+        "frequencies and static tip against the term count, per basis",
+    ),
+    "reproduce": (cmd_reproduce, "regenerate the paper's Tables 1-2 and Figs. 7-15 with a report"),
 }
 
 
@@ -253,6 +368,18 @@ def build_parser() -> argparse.ArgumentParser:
         if name == "static":
             p.add_argument("--method", help="static method: ritz, chang")
             p.add_argument("--terms", type=int, help="terms of each Chang series")
+        if name in ("lift", "reproduce"):
+            p.add_argument("--u0", type=float, help="incoming-flow speed u0 [m/s]")
+            p.add_argument("--dt", type=float, help="Delta t of Eqs. 28-29 [s]")
+            p.add_argument("--chord", help="chord reading: midchord, chord_average")
+            p.add_argument("--maxima", help="maxima of Eq. 30: " + ", ".join(MAXIMA))
+            p.add_argument("--static-baseline", dest="static_baseline", help="ritz, chang")
+            p.add_argument("--terms", type=int, help="terms of each Chang series")
+        if name == "convergence":
+            p.add_argument("--plot", metavar="FILE", help="write the convergence figure (PNG)")
+            p.add_argument("--fem", action="store_true", help="errors against scikit-fem Argyris")
+        if name == "reproduce":
+            p.add_argument("--out", default="dragonwing-results", help="output folder")
     return parser
 
 

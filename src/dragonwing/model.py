@@ -87,10 +87,11 @@ def initial_vectors(
     wl, vl = initial.displacement_amplitude, initial.velocity_gradient
     rw = project(system, lambda x: wl * (x**5 / l - 10 * l * x**3 + 20 * l**2 * x**2))
     rv = project(system, lambda x: vl * x)
-    G = system.M / system.plate.areal_density
     if projection == "mass":
-        return np.linalg.solve(G, rw), np.linalg.solve(G, rv)
-    diag = np.diag(G)
+        # G d = r with the Gram matrix G = M / (rho h)
+        d = system.solve_mass(np.stack([rw, rv], axis=1)) * system.plate.areal_density
+        return d[:, 0], d[:, 1]
+    diag = np.diag(system.M) / system.plate.areal_density
     return rw / diag, rv / diag
 
 

@@ -94,7 +94,14 @@ def _parity_blocks(system: SystemMatrices) -> list[np.ndarray]:
 
 def _solve_block(system: SystemMatrices, K: np.ndarray, M: np.ndarray):
     if system.symmetric:
-        return sla.eigh(K, M)
+        # The inverse pencil M v = mu K v (mu = 1 / omega^2) resolves the *lowest* modes to
+        # full relative precision; eigh(K, M) resolves the largest eigenvalues best, and for
+        # polynomial bases (lambda_max ~ p^8) leaves a round-off floor on the low ones.
+        mu, V = sla.eigh(M, K)
+        order = np.argsort(-mu)
+        mu, V = mu[order], V[:, order]
+        V = V / np.sqrt(np.einsum("ik,ij,jk->k", V, M, V))
+        return 1.0 / mu, V
     lam, V = sla.eig(K, M)
     complex_ = np.abs(lam.imag) > 1e-9 * np.abs(lam)
     if np.any(complex_):

@@ -239,8 +239,8 @@ class Air(_Section):
 
     section = "air"
     density: float = _f(1.29, positive, "air density rho0 [kg/m^3]")
-    inflow_speed: float = _f(1.0, positive, "incoming-flow speed u0 [m/s]")
-    averaging_time: float = _f(1e-3, positive, "Delta t of Eqs. 28-29 [s]")
+    inflow_speed: float = _f(1.649, positive, "incoming-flow speed u0 [m/s]")
+    averaging_time: float = _f(2e-3, positive, "Delta t of Eqs. 28-29 [s]")
 
 
 BASIS_CHOICES = ("beam", "legendre")
@@ -326,12 +326,12 @@ class Lift(_Section):
         "midchord", choice(*CHORD_CHOICES), "chordwise reading of w"
     )
     maxima: Literal["pointwise", "integral", "combined", "displacement"] = _f(
-        "pointwise", choice(*MAXIMA_CHOICES), "reading of the maxima in Eq. 30"
+        "integral", choice(*MAXIMA_CHOICES), "reading of the maxima in Eq. 30"
     )
     static_method: Literal["ritz", "chang"] = _f(
         "ritz", choice(*STATIC_METHOD_CHOICES), "static baseline"
     )
-    span_points: int = _f(201, integer(3, 10_001), "points along the span")
+    span_points: int = _f(48, integer(3, 1000), "Gauss points along the span")
 
 
 @dataclass(frozen=True)

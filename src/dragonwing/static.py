@@ -60,4 +60,4 @@ def solve_static(system: SystemMatrices, force: np.ndarray) -> StaticSolution:
     force : ndarray, shape (N,)
         Load vector f [N] (Eq. 16).
     """
-    return StaticSolution(system, np.linalg.solve(system.K, force))
+    return StaticSolution(system, system.solve_stiffness(np.asarray(force, dtype=float)))

@@ -98,37 +98,63 @@ class ImpulseSolution:
     q1: np.ndarray
     v1: np.ndarray
 
-    def modal(self, times) -> ModalHistory:
-        """Modal coordinates at ``times`` [s] (any order, shape (nt,))."""
+    @property
+    def active(self) -> np.ndarray:
+        """Indices of the modes with nonzero force or initial state, shape (n_active,).
+
+        The others (e.g. the torsion modes under a chordwise-symmetric load) stay
+        identically zero and are skipped in every evaluation.
+        """
+        amp = np.abs(self.modal_force) / self.modes.angular_frequencies**2
+        amp = amp + np.abs(self.q0) + np.abs(self.v0) / self.modes.angular_frequencies
+        return np.flatnonzero(amp > 1e-13 * amp.max()) if amp.max() > 0 else np.arange(0)
+
+    def modal(self, times, modes: np.ndarray | None = None) -> ModalHistory:
+        """Modal coordinates at ``times`` [s] (any order, shape (nt,)).
+
+        Parameters
+        ----------
+        times : array_like, shape (nt,)
+        modes : ndarray of int, optional
+            Mode indices to evaluate (default: all N); the history has shape
+            (nt, len(modes)).
+        """
         t = np.atleast_1d(np.asarray(times, dtype=float))
         if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
             raise ParameterError("times", "array", "a 1-D array of finite times >= 0 [s]")
-        w = self.modes.angular_frequencies
-        g = self.modal_force
+        k = slice(None) if modes is None else modes
+        w, g = self.modes.angular_frequencies[k], self.modal_force[k]
         qs = g / w**2
+        n = w.size
+        q, qdot, qddot = (np.empty((t.size, n)) for _ in range(3))
         forced = t <= self.duration
-        tau = np.where(forced, t, t - self.duration)[:, None]
-        c, s = np.cos(w * tau), np.sin(w * tau)
-        a = np.where(forced[:, None], self.q0 - qs, self.q1)
-        base = np.where(forced[:, None], qs, 0.0)
-        v = np.where(forced[:, None], self.v0, self.v1)
-        q = base + a * c + (v / w) * s
-        qdot = -a * w * s + v * c
-        qddot = np.where(forced[:, None], g, 0.0) - w**2 * q
+        for mask, tau, a, base, v, force in (
+            (forced, t, self.q0[k] - qs, qs, self.v0[k], g),
+            (~forced, t - self.duration, self.q1[k], 0.0, self.v1[k], 0.0),
+        ):
+            if not mask.any():
+                continue
+            wt = np.outer(tau[mask], w)
+            c, s = np.cos(wt), np.sin(wt)
+            q[mask] = base + a * c + (v / w) * s
+            qdot[mask] = v * c - (a * w) * s
+            qddot[mask] = force - w**2 * q[mask]
         return ModalHistory(t, q, qdot, qddot)
 
     def coefficients(self, times) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Basis coefficients d, d', d'' at ``times``, each shape (nt, N)."""
-        h = self.modal(times)
-        V = self.modes.vectors
+        k = self.active
+        h = self.modal(times, k)
+        V = self.modes.vectors[:, k]
         return h.q @ V.T, h.qdot @ V.T, h.qddot @ V.T
 
     def response(self, x, y, times) -> Response:
         """w, dw/dt and d^2w/dt^2 at the point pairs (x, y) [m] and ``times`` [s]."""
         x, y = np.broadcast_arrays(np.atleast_1d(np.asarray(x, float)), np.asarray(y, float))
         x, y = x.ravel(), y.ravel()
-        S = self.modes.system.basis.values(x, y) @ self.modes.vectors  # (npts, N)
-        h = self.modal(times)
+        k = self.active
+        S = self.modes.system.basis.values(x, y) @ self.modes.vectors[:, k]  # (npts, n_active)
+        h = self.modal(times, k)
         return Response(h.times, x, y, h.q @ S.T, h.qdot @ S.T, h.qddot @ S.T)
 
     def energy(self, times) -> np.ndarray:

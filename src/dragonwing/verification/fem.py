@@ -84,6 +84,7 @@ Convergence. :func:`fem_convergence` estimates, from the last three levels
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -112,6 +113,7 @@ __all__ = [
     "FemModes",
     "FemStatic",
     "base_grid",
+    "default_points",
     "fem_convergence",
     "fem_modes",
     "fem_static",
@@ -135,8 +137,8 @@ _INTORDER = {"argyris": 10, "morley": 4}
 #: Elements per assembly chunk, to bound the memory of the basis tables.
 _CHUNK = 2048
 
-#: Inward nudge of probe points lying on the plate boundary, in mesh units
-#: relative to ``scale`` (the solution is continuous, so the effect is ~1e-12).
+#: Inward nudge of probe points lying on the plate boundary, in units of l, so
+#: that the element search never misses them (changes w by ~1e-12 relative).
 _NUDGE = 1e-12
 
 
@@ -356,11 +358,16 @@ def _mesh(aspect: float, refinements: int, shift: tuple[float, float], scale: fl
 
 @dataclass(frozen=True)
 class _System:
-    """Assembled, clamped nondimensional system in mesh coordinates."""
+    """Assembled, clamped, Jacobi-scaled nondimensional system in mesh coordinates.
+
+    ``stiffness`` and ``mass`` are ``S K S`` and ``S M S`` on the free dofs and
+    ``load`` is ``S f``, with ``S = diag(jacobi)``; a solution is ``S y``.
+    """
 
     mesh: Any
     n_dofs: int
     free: np.ndarray
+    jacobi: np.ndarray
     stiffness: sp.csc_matrix
     mass: sp.csc_matrix
     load: np.ndarray
@@ -397,13 +404,20 @@ def _system(
     clamped = mesh.facets_satisfying(lambda x: np.abs(x[0] - shift[0]) < tol, boundaries_only=True)
     fixed = basis.get_dofs(clamped, skip=_CLAMP_SKIP[element]).all()
     free = basis.complement_dofs(fixed)
+    k_free = stiffness[free][:, free]
+    # Jacobi scaling: the Argyris dofs mix values, slopes and curvatures, whose
+    # magnitudes differ by powers of h; scaling by diag(K)^(-1/2) leaves the
+    # eigenvalues unchanged and makes the solves insensitive to the mesh scale.
+    jacobi = 1.0 / np.sqrt(k_free.diagonal())
+    s_mat = sp.diags(jacobi)
     return _System(
         mesh=mesh,
         n_dofs=int(n_dofs),
         free=free,
-        stiffness=stiffness[free][:, free].tocsc(),
-        mass=mass[free][:, free].tocsc(),
-        load=np.asarray(load)[free],
+        jacobi=jacobi,
+        stiffness=(s_mat @ k_free @ s_mat).tocsc(),
+        mass=(s_mat @ mass[free][:, free] @ s_mat).tocsc(),
+        load=jacobi * np.asarray(load)[free],
     )
 
 
@@ -646,9 +660,16 @@ def fem_modes(
     )
     if n_modes >= sys_.free.size - 1:
         raise ParameterError("n_modes", n_modes, f"fewer than {sys_.free.size - 1} on this mesh")
-    # shift-invert about 0: the clamped stiffness is positive definite
+    # shift-invert about 0 (the clamped stiffness is positive definite), from a
+    # fixed start vector so that repeated calls give identical results
     vals = sla.eigsh(
-        sys_.stiffness, k=n_modes, M=sys_.mass, sigma=0.0, which="LM", return_eigenvectors=False
+        sys_.stiffness,
+        k=n_modes,
+        M=sys_.mass,
+        sigma=0.0,
+        which="LM",
+        v0=np.ones(sys_.free.size),
+        return_eigenvectors=False,
     )
     lambdas = np.sqrt(np.sort(np.abs(vals))) * scale**2
     freqs = lambdas * plate.frequency_scale / (2.0 * math.pi)
@@ -674,7 +695,9 @@ def fem_static(
         Load amplitude q0 [Pa] at the tip x = l.
     points : array_like
         Shape (n, 2) (or (2,)), evaluation points (x, y) [m] in the plate.
-        ``None`` uses :func:`default_points`.
+        ``None`` uses :func:`default_points`. The Morley field is continuous
+        only at the vertices: at a point on an interior edge its value is
+        taken from one of the two adjacent triangles.
     element : {"argyris", "morley"}, optional
         Finite element.
     refinements : int, optional
@@ -700,7 +723,7 @@ def fem_static(
     aspect = plate.width / plate.length
     sys_ = _system(element, refinements, aspect, plate.poisson_ratio, shift, scale)
     u = np.zeros(sys_.n_dofs)
-    u[sys_.free] = sla.spsolve(sys_.stiffness, sys_.load)
+    u[sys_.free] = sys_.jacobi * sla.spsolve(sys_.stiffness, sys_.load)
     all_pts = np.vstack([pts, [[plate.length, plate.width / 2]]])
     # physical [m] -> nondimensional -> mesh coordinates, nudged inside
     nd = all_pts / plate.length
@@ -775,7 +798,7 @@ def fem_convergence(
         raise ParameterError("levels", levels, allowed) from None
     except ParameterError:
         raise ParameterError("levels", levels, allowed) from None
-    if len(lv) < 3 or any(b - a != 1 for a, b in zip(lv, lv[1:])):
+    if len(lv) < 3 or any(b - a != 1 for a, b in itertools.pairwise(lv)):
         raise ParameterError("levels", levels, allowed)
     rows, dofs = [], []
     if quantity == "frequencies":

@@ -1,0 +1,340 @@
+"""Quasi-steady strip lift of the deforming plate (paper §4, Eqs. 24-31).
+
+Each spanwise strip dx of chord b flaps with velocity v = dw/dt in an incoming
+flow u0 along y. Kutta-Joukowski with the thin-plate circulation
+Gamma = pi b u sin(theta) gives the strip lift normal to the relative flow
+(Eq. 24), and its component normal to the incoming flow (Eq. 25)::
+
+    dL   = pi rho0 b u^2 sin(theta) dx                       (24)
+    dL_1 = pi rho0 b u^2 sin(theta) cos(theta) dx             (25)
+
+with tan(theta) = v / u0 and u^2 = v^2 + u0^2. Because
+sin(theta) cos(theta) = v u0 / u^2, Eq. (25) is *exactly* (no small-angle
+step is needed)::
+
+    dL_1 = pi rho0 b v u0 dx                                  (26)
+
+while the Eq. (24) magnitude is larger by u / u0 = sqrt(1 + (v/u0)^2);
+:func:`strip_lift` offers all three so the difference can be seen. The added
+mass of the accelerating strip adds (Eq. 27)::
+
+    dL_2 = (pi / 4) rho0 b^2 dv/dt dx
+
+The time-resolved lift (Eq. 31) integrates both over the span with v = dw/dt::
+
+    L(t) = pi rho0 b u0 int_0^l dw/dt dx + (pi/4) rho0 b^2 int_0^l d^2w/dt^2 dx
+
+The lift ratio (Eqs. 28-30) replaces v by *average* velocities,
+v_s = w_s / Delta t for the static deflection and v = w_m / Delta t for the
+maximum dynamic one::
+
+    xi = L_m / L_s = (4 u0 int w_m dx + b int dw_m/dt dx) / (4 u0 int w_s dx + b int dw_s/dt dx)
+
+The paper does not say how ``w_m`` and "the rate of w_m" are formed, nor where
+across the chord w is read. Each reading is a named option:
+
+``chord``
+    ``"midchord"``: w(x, b/2, t) (the line the paper plots);
+    ``"chord_average"``: (1/b) int_0^b w(x, y, t) dy.
+``maxima`` (:data:`MAXIMA`)
+    ``"pointwise"``: w_m(x) = max_t w(x, t) and dw_m/dt(x) = max_t dw/dt(x, t),
+    each maximised separately at every x, then integrated;
+    ``"integral"``: the maxima over t of the span integrals int w dx and
+    int dw/dt dx;
+    ``"combined"``: the maximum over t of the whole numerator
+    4 u0 int w dx + b int dw/dt dx;
+    ``"displacement"``: the literal reading in which w_m is a time-independent
+    maximum, so d/dt(w_m / Delta t) = 0 and xi = int w_m dx / int w_s dx.
+
+In every reading the static term dw_s/dt is zero. Delta t cancels in xi but
+sets L_s and L_m [N].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from .assembly import gauss_rule
+from .errors import ParameterError
+from .params import CHORD_CHOICES, Config, check_choice
+from .transient import ImpulseSolution
+
+__all__ = [
+    "MAXIMA",
+    "LiftResult",
+    "SpanHistory",
+    "added_mass_lift",
+    "circulation_lift",
+    "compute_lift",
+    "lift_ratio",
+    "strip_lift",
+    "time_resolved_lift",
+]
+
+StripModel = Literal["eq26", "eq25", "eq24"]
+
+
+def circulation_lift(velocity, inflow_speed: float, air_density: float, chord: float):
+    """Eq. (26): dL_1/dx = pi rho0 b v u0 [N/m] for strip velocity v [m/s]."""
+    return np.pi * air_density * chord * np.asarray(velocity) * inflow_speed
+
+
+def added_mass_lift(acceleration, air_density: float, chord: float):
+    """Eq. (27): dL_2/dx = (pi/4) rho0 b^2 dv/dt [N/m] for strip acceleration [m/s^2]."""
+    return 0.25 * np.pi * air_density * chord**2 * np.asarray(acceleration)
+
+
+def strip_lift(
+    velocity, inflow_speed: float, air_density: float, chord: float, model: StripModel = "eq26"
+):
+    """Circulatory strip lift per unit span [N/m] in the three forms of Eqs. (24)-(26).
+
+    Parameters
+    ----------
+    velocity : array_like
+        Flapping velocity v [m/s].
+    inflow_speed, air_density, chord : float
+        u0 [m/s], rho0 [kg/m^3], b [m].
+    model : {"eq26", "eq25", "eq24"}
+        ``"eq26"``: pi rho0 b v u0. ``"eq25"``: pi rho0 b u^2 sin(theta) cos(theta)
+        with tan(theta) = v/u0, u^2 = v^2 + u0^2 (identical to eq26 up to round-off).
+        ``"eq24"``: pi rho0 b u^2 sin(theta), the full Kutta-Joukowski lift normal to
+        the relative flow, larger by sqrt(1 + (v/u0)^2).
+    """
+    check_choice("model", model, ("eq26", "eq25", "eq24"))
+    v = np.asarray(velocity, dtype=float)
+    if model == "eq26":
+        return circulation_lift(v, inflow_speed, air_density, chord)
+    theta = np.arctan2(v, inflow_speed)
+    u2 = v**2 + inflow_speed**2
+    out = np.pi * air_density * chord * u2 * np.sin(theta)
+    return out * np.cos(theta) if model == "eq25" else out
+
+
+def time_resolved_lift(
+    span_velocity, span_acceleration, inflow_speed: float, air_density: float, chord: float
+):
+    """Eq. (31): L = pi rho0 b u0 int dw/dt dx + (pi/4) rho0 b^2 int d^2w/dt^2 dx [N].
+
+    ``span_velocity`` and ``span_acceleration`` are the span integrals
+    [m^2/s] and [m^2/s^2], any shape.
+    """
+    return circulation_lift(span_velocity, inflow_speed, air_density, chord) + added_mass_lift(
+        span_acceleration, air_density, chord
+    )
+
+
+#: Readings of the maxima of Eq. (30) (see the module docstring).
+MAXIMA: dict[str, str] = {
+    "pointwise": "max over t at every x, of w and of dw/dt separately, then integrated over x",
+    "integral": "max over t of int w dx and of int dw/dt dx separately",
+    "combined": "max over t of the numerator 4 u0 int w dx + b int dw/dt dx",
+    "displacement": "w_m time-independent: d/dt(w_m / Delta t) = 0, xi = int w_m / int w_s",
+}
+
+
+@dataclass(frozen=True)
+class SpanHistory:
+    """The span reductions Eq. (30) is formed from.
+
+    Attributes
+    ----------
+    span_w, span_v : ndarray, shape (nt,)
+        int_0^l w dx [m^2] and int_0^l dw/dt dx [m^2/s] at each time.
+    pointwise_w, pointwise_v : float
+        int_0^l max_t w dx [m^2] and int_0^l max_t dw/dt dx [m^2/s].
+    static_integral : float
+        int_0^l w_s dx [m^2].
+    """
+
+    span_w: np.ndarray
+    span_v: np.ndarray
+    pointwise_w: float
+    pointwise_v: float
+    static_integral: float
+
+    @classmethod
+    def from_samples(cls, w, v, weights, static_integral: float) -> SpanHistory:
+        """From w [m] and dw/dt [m/s], shape (nt, nx), and span weights [m], shape (nx,)."""
+        return cls(
+            w @ weights,
+            v @ weights,
+            float(w.max(axis=0) @ weights),
+            float(v.max(axis=0) @ weights),
+            float(static_integral),
+        )
+
+
+def lift_ratio(
+    history: SpanHistory, inflow_speed: float, chord: float, maxima: str = "combined"
+) -> tuple[float, float, float]:
+    """xi of Eq. (30) and the two integrals it is formed from.
+
+    Parameters
+    ----------
+    history : SpanHistory
+        Span integrals of the response and of the static deflection.
+    inflow_speed, chord : float
+        u0 [m/s], b [m].
+    maxima : str
+        One of :data:`MAXIMA`.
+
+    Returns
+    -------
+    xi : float
+    int_wm : float
+        int w_m dx [m^2] as the reading forms it.
+    int_vm : float
+        int dw_m/dt dx [m^2/s] as the reading forms it (0 for ``"displacement"``).
+    """
+    check_choice("lift.maxima", maxima, MAXIMA)
+    h = history
+    if h.static_integral == 0.0:
+        raise ParameterError("load.pressure", 0.0, "nonzero: the static lift L_s is the divisor")
+    u0, b = inflow_speed, chord
+    if maxima == "pointwise":
+        int_w, int_v = h.pointwise_w, h.pointwise_v
+    elif maxima == "integral":
+        int_w, int_v = float(h.span_w.max()), float(h.span_v.max())
+    elif maxima == "combined":
+        k = int(np.argmax(4 * u0 * h.span_w + b * h.span_v))
+        int_w, int_v = float(h.span_w[k]), float(h.span_v[k])
+    else:
+        int_w, int_v = h.pointwise_w, 0.0
+    xi = (4 * u0 * int_w + b * int_v) / (4 * u0 * h.static_integral)
+    return float(xi), int_w, int_v
+
+
+@dataclass(frozen=True)
+class LiftResult:
+    """Lift of the plate under the configured pulse.
+
+    Attributes
+    ----------
+    times : ndarray, shape (nt,)
+        Sample times [s].
+    x, weights : ndarray, shape (nx,)
+        Gauss-Legendre span nodes [m] and weights [m].
+    displacement, velocity, acceleration : ndarray, shape (nt, nx)
+        w [m], dw/dt [m/s], d^2w/dt^2 [m/s^2] on the chord reading.
+    static_deflection : ndarray, shape (nx,)
+        w_s [m] on the same reading.
+    history : SpanHistory
+        Span reductions used by Eq. (30).
+    lift : ndarray, shape (nt,)
+        L(t) of Eq. (31) [N].
+    lift_static, lift_max : float
+        L_s (Eq. 28) and L_m (Eq. 29) [N].
+    xi : float
+        L_m / L_s (Eq. 30) [-].
+    int_wm, int_vm, int_ws : float
+        The span integrals xi is formed from [m^2], [m^2/s], [m^2].
+    chord, maxima, static_method : str
+        The readings used.
+    inflow_speed, averaging_time : float
+        u0 [m/s] and Delta t [s].
+    """
+
+    times: np.ndarray
+    x: np.ndarray
+    weights: np.ndarray
+    displacement: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    static_deflection: np.ndarray
+    history: SpanHistory
+    lift: np.ndarray
+    lift_static: float
+    lift_max: float
+    xi: float
+    int_wm: float
+    int_vm: float
+    int_ws: float
+    chord: str
+    maxima: str
+    static_method: str
+    inflow_speed: float
+    averaging_time: float
+
+
+def span_shape(system, x: np.ndarray, chord: str) -> np.ndarray:
+    """Trial functions on the chord reading at span points x [m], shape (nx, N)."""
+    check_choice("lift.chord", chord, CHORD_CHOICES)
+    b = system.plate.width
+    X = system.basis.x(x)  # (n_x_terms, nx)
+    if chord == "midchord":
+        Y = system.basis.y(np.array([b / 2]))[:, 0]
+    else:
+        Y = system.my.integral(np.ones_like) / b
+    return (X.T[:, :, None] * Y[None, None, :]).reshape(x.size, -1)
+
+
+def static_line(config: Config, x: np.ndarray, chord: str, method: str) -> np.ndarray:
+    """Static deflection w_s [m] on the chord reading at span points x [m]."""
+    check_choice("lift.static_method", method, ("ritz", "chang"))
+    b = config.plate.width
+    if method == "ritz":
+        from .model import static_solution
+
+        sol = static_solution(config)
+        shape = span_shape(sol.system, x, chord)
+        return shape @ sol.coefficients
+    from .static_chang import solve_chang
+
+    if config.load.include_weight:
+        raise ParameterError(
+            "lift.static_method", "chang", "'ritz' when load.include_weight is true"
+        )
+    ch = solve_chang(config.plate, config.load.pressure, config.static.series_terms)
+    if chord == "midchord":
+        return ch.deflection(x, np.full_like(x, b / 2))
+    y, wy = gauss_rule(24, b)
+    return (ch.deflection(x[:, None], y[None, :]) @ wy) / b
+
+
+def sample_times(config: Config) -> np.ndarray:
+    """The window's equally spaced samples, with t0 added when it falls inside."""
+    t = np.linspace(0.0, config.time.end, config.time.samples)
+    t0 = config.load.duration
+    if 0.0 < t0 < config.time.end:
+        t = np.union1d(t, [t0])
+    return t
+
+
+def compute_lift(config: Config, solution: ImpulseSolution | None = None) -> LiftResult:
+    """Lift history L(t), L_s, L_m and xi for a configuration.
+
+    Parameters
+    ----------
+    config : Config
+        Plate, load, initial state, air, discretisation, window and lift readings.
+    solution : ImpulseSolution, optional
+        A precomputed response to ``config`` (recomputed when omitted).
+    """
+    from .model import impulse_solution
+
+    sol = impulse_solution(config) if solution is None else solution
+    opts, air, plate = config.lift, config.air, config.plate
+    x, wq = gauss_rule(opts.span_points, plate.length)
+    k = sol.active
+    S = span_shape(sol.modes.system, x, opts.chord) @ sol.modes.vectors[:, k]  # (nx, n_active)
+    t = sample_times(config)
+    h = sol.modal(t, k)
+    w, v, a = h.q @ S.T, h.qdot @ S.T, h.qddot @ S.T
+    ws = static_line(config, x, opts.chord, opts.static_method)
+    int_ws = float(ws @ wq)
+    b, u0, rho0, dt = plate.width, air.inflow_speed, air.density, air.averaging_time
+    history = SpanHistory.from_samples(w, v, wq, int_ws)
+    xi, int_wm, int_vm = lift_ratio(history, u0, b, opts.maxima)
+    lift = time_resolved_lift(v @ wq, a @ wq, u0, rho0, b)
+    lift_static = float(circulation_lift(int_ws / dt, u0, rho0, b))
+    lift_max = float(
+        circulation_lift(int_wm / dt, u0, rho0, b) + added_mass_lift(int_vm / dt, rho0, b)
+    )
+    return LiftResult(
+        t, x, wq, w, v, a, ws, history, lift, lift_static, lift_max, xi, int_wm, int_vm, int_ws,
+        opts.chord, opts.maxima, opts.static_method, u0, dt,
+    )  # fmt: skip

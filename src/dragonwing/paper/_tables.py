@@ -1,0 +1,95 @@
+"""Shared computation and plotting for Tables 1 and 2 (the lift ratio xi, Eq. 30)."""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..lift import compute_lift
+from ..params import Config
+from . import case
+
+__all__ = ["TableData", "TableRow", "compute_table", "plot_table"]
+
+
+@dataclass(frozen=True)
+class TableRow:
+    """One cell: p0 [Pa], v_l [1/s], the paper's xi, the model's xi, model/paper - 1."""
+
+    pressure: float
+    velocity_gradient: float
+    xi_paper: float
+    xi_model: float
+
+    @property
+    def rel_error(self) -> float:
+        return self.xi_model / self.xi_paper - 1.0
+
+
+@dataclass(frozen=True)
+class TableData:
+    """A reproduced table with the readings it was computed under."""
+
+    number: int
+    rows: tuple[TableRow, ...]
+    maxima: str
+    chord: str
+    form: str
+    inflow_speed: float
+
+    def to_csv(self) -> str:
+        """CSV with columns ``p0,v_l,xi_paper,xi_model,rel_error``."""
+        buf = io.StringIO()
+        buf.write("p0,v_l,xi_paper,xi_model,rel_error\n")
+        for r in self.rows:
+            buf.write(
+                f"{r.pressure:g},{r.velocity_gradient:g},{r.xi_paper:.4f},"
+                f"{r.xi_model:.6f},{r.rel_error:.6f}\n"
+            )
+        return buf.getvalue()
+
+
+def compute_table(number: int, cells: dict, base: Config) -> TableData:
+    rows = tuple(
+        TableRow(p0, vl, paper, compute_lift(case(base, p0, vl)).xi)
+        for (p0, vl), paper in cells.items()
+    )
+    return TableData(
+        number,
+        rows,
+        base.lift.maxima,
+        base.lift.chord,
+        base.discretisation.form,
+        base.air.inflow_speed,
+    )
+
+
+def plot_table(data: TableData, ax=None, vary: str = "pressure"):
+    """Paper vs model xi as grouped bars; returns the Axes."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(4.5, 3.2))
+    pos = np.arange(len(data.rows))
+    labels = [
+        f"p0={r.pressure:g} Pa" if vary == "pressure" else f"v_l={r.velocity_gradient:g} 1/s"
+        for r in data.rows
+    ]
+    ax.bar(pos - 0.2, [r.xi_paper for r in data.rows], 0.4, label="paper")
+    ax.bar(pos + 0.2, [r.xi_model for r in data.rows], 0.4, label="dragonwing")
+    for p, r in zip(pos, data.rows, strict=True):
+        ax.annotate(f"{100 * r.rel_error:+.1f}%", (p + 0.2, r.xi_model), ha="center", va="bottom",
+                    fontsize=7)  # fmt: skip
+    ax.set_xticks(pos, labels, fontsize=8)
+    ax.set_ylabel("lift ratio xi = L_m / L_s [-]")
+    ax.set_title(
+        f"Table {data.number} ({data.form}, {data.maxima}, u0 = {data.inflow_speed:.4g} m/s)",
+        fontsize=9,
+    )
+    ax.legend(fontsize=8)
+    return ax

@@ -1,0 +1,440 @@
+"""``dragonwing reproduce``: regenerate the paper's §5 with a report.
+
+Writes into the output folder (default ``./dragonwing-results``)::
+
+    report.md, report.html          side-by-side numbers, open points and decisions
+    tables/table1.csv, table2.csv   p0,v_l,xi_paper,xi_model,rel_error
+    tables/u0_fit.csv               the u0 study
+    tables/t0_study.csv             the t0 study
+    figures/fig07.png ... fig15.png, u0_fit.png, t0_study.png
+    data/figNN.csv                  every plotted series
+    config.toml                     the resolved configuration
+
+Each file is written whole or not at all (temporary file, then rename); other
+files in the folder are left alone.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import itertools
+import re
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..config import dumps, write_atomic
+from ..lift import compute_lift
+from ..model import build_modes
+from ..params import Config
+from . import PAPER_CELLS, T0_CLAIM_RATIO, case, t0_study, table1, table2, u0_fit
+
+__all__ = ["FIGURES", "ReproduceResult", "reproduce"]
+
+#: Paper figure number -> module.
+FIGURES = {n: f"fig{n:02d}" for n in range(7, 16)}
+
+
+@dataclass(frozen=True)
+class ReproduceResult:
+    """What ``reproduce`` wrote and the headline numbers.
+
+    Attributes
+    ----------
+    out_dir : Path
+    files : tuple of Path
+        Every file written.
+    summary : dict
+        Machine-readable headline numbers (JSON-able).
+    seconds : dict
+        Wall time of each stage [s].
+    """
+
+    out_dir: Path
+    files: tuple[Path, ...]
+    summary: dict
+    seconds: dict
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    return buf.getvalue()
+
+
+def _md_table(headers, rows) -> str:
+    out = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def _to_html(markdown: str, images: dict[str, bytes]) -> str:
+    """Render the report's small Markdown subset to self-contained HTML."""
+    body, in_list, in_table = [], False, False
+
+    def inline(text: str) -> str:
+        text = html.escape(text)
+        text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
+        return re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", text)
+
+    for line in markdown.splitlines():
+        if in_list and not line.startswith("- "):
+            body.append("</ul>")
+            in_list = False
+        if in_table and not line.startswith("|"):
+            body.append("</table>")
+            in_table = False
+        m = re.match(r"!\[(.*)\]\((.*)\)", line)
+        if m:
+            data = base64.b64encode(images[m.group(2)]).decode()
+            body.append(f'<figure><img alt="{html.escape(m.group(1))}" '
+                        f'src="data:image/png;base64,{data}"><figcaption>'
+                        f"{inline(m.group(1))}</figcaption></figure>")  # fmt: skip
+        elif line.startswith("#"):
+            level = len(line) - len(line.lstrip("#"))
+            body.append(f"<h{level}>{inline(line[level:].strip())}</h{level}>")
+        elif line.startswith("- "):
+            if not in_list:
+                body.append("<ul>")
+                in_list = True
+            body.append(f"<li>{inline(line[2:])}</li>")
+        elif line.startswith("|"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if all(set(c) <= {"-"} for c in cells):
+                continue
+            tag = "th" if not in_table else "td"
+            if not in_table:
+                body.append("<table>")
+                in_table = True
+            body.append("<tr>" + "".join(f"<{tag}>{inline(c)}</{tag}>" for c in cells) + "</tr>")
+        elif line.strip():
+            body.append(f"<p>{inline(line)}</p>")
+    if in_list:
+        body.append("</ul>")
+    if in_table:
+        body.append("</table>")
+    style = (
+        "body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}"
+        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #aaa;"
+        "padding:2px 8px;text-align:right}img{max-width:100%}code{background:#eee}"
+    )
+    return (
+        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>dragonwing reproduction"
+        f"</title><style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n"
+    )
+
+
+def _gravity_evidence(base: Config) -> dict[str, float]:
+    """xi of the two cells with equal v_l / p0, without and with the plate weight."""
+    out = {}
+    for weight in (False, True):
+        b = replace(base, load=replace(base.load, include_weight=weight))
+        a = compute_lift(case(b, 1.0, 0.02)).xi
+        c = compute_lift(case(b, 5.0, 0.1)).xi
+        out[f"xi_1_0.02_weight_{weight}"] = a
+        out[f"xi_5_0.1_weight_{weight}"] = c
+    return out
+
+
+def reproduce(
+    out_dir: str | Path = "dragonwing-results",
+    config: Config | None = None,
+    progress: Callable[[str], None] | None = None,
+    t0_fractions=None,
+) -> ReproduceResult:
+    """Regenerate Tables 1-2, Figs. 7-15 and the u0 and t0 studies into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        Output folder (created if needed).
+    config : Config, optional
+        Base configuration (default :class:`Config()`).
+    progress : callable, optional
+        Receives one line per stage (the CLI prints them on stderr).
+    t0_fractions : array_like, optional
+        t0 / T values of the t0 study (default 0 to 3 by 0.025).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import importlib
+
+    import matplotlib.pyplot as plt
+
+    cfg = Config() if config is None else config
+    say = progress or (lambda msg: print(msg, file=sys.stderr))
+    out = Path(out_dir)
+    files: list[Path] = []
+    seconds: dict[str, float] = {}
+    images: dict[str, bytes] = {}
+
+    def write(rel: str, data) -> None:
+        files.append(write_atomic(out / rel, data))
+
+    def stage(name: str):
+        say(f"dragonwing reproduce: {name}")
+        seconds[name] = time.perf_counter()
+
+    def done(name: str):
+        seconds[name] = time.perf_counter() - seconds[name]
+
+    t_start = time.perf_counter()
+    stage("tables")
+    t1, t2 = table1.compute(cfg), table2.compute(cfg)
+    write("tables/table1.csv", t1.to_csv())
+    write("tables/table2.csv", t2.to_csv())
+    for name, mod, data in (("table1", table1, t1), ("table2", table2, t2)):
+        ax = mod.plot(data)
+        images[f"figures/{name}.png"] = _png(ax.figure)
+        plt.close(ax.figure)
+    done("tables")
+
+    stage("u0 study")
+    fit = u0_fit.compute(cfg)
+    lines = ["form,maxima,u0_m_s,rms_rel_error,max_rel_error"]
+    lines += [
+        f"{r.form},{r.maxima},{r.inflow_speed:.6g},{r.rms_rel_error:.6f},{r.max_rel_error:.6f}"
+        for r in fit.rows
+    ]
+    write("tables/u0_fit.csv", "\n".join(lines) + "\n")
+    ax = u0_fit.plot(fit)
+    images["figures/u0_fit.png"] = _png(ax.figure)
+    plt.close(ax.figure)
+    gravity = _gravity_evidence(cfg)
+    done("u0 study")
+
+    stage("t0 study")
+    study = t0_study.compute(cfg, fractions=t0_fractions)
+    rows = ["t0_over_T,t0_s,max_tip_deflection_m,max_lift_N,xi"]
+    rows += [
+        f"{f:.6g},{f * study.period:.6g},{w:.6g},{lv:.6g},{x:.6g}"
+        for f, w, lv, x in zip(
+            study.fractions, study.max_tip_deflection, study.max_lift, study.xi, strict=True
+        )
+    ]
+    write("tables/t0_study.csv", "\n".join(rows) + "\n")
+    ax = t0_study.plot(study)
+    images["figures/t0_study.png"] = _png(ax.figure)
+    plt.close(ax.figure)
+    done("t0 study")
+
+    stage("figures 7-15")
+    for n, modname in FIGURES.items():
+        mod = importlib.import_module(f"{__package__}.{modname}")
+        data = mod.compute(cfg)
+        write(f"data/{modname}.csv", data.to_csv())
+        ax = mod.plot(data)
+        images[f"figures/{modname}.png"] = _png(ax.figure)
+        plt.close(ax.figure)
+        del n
+    for rel, png in images.items():
+        write(rel, png)
+    done("figures 7-15")
+
+    stage("report")
+    modes = build_modes(cfg.plate, cfg.discretisation)
+    summary = {
+        "table1": [r.__dict__ | {"rel_error": r.rel_error} for r in t1.rows],
+        "table2": [r.__dict__ | {"rel_error": r.rel_error} for r in t2.rows],
+        "u0_fit": [
+            {
+                k: getattr(r, k)
+                for k in ("form", "maxima", "inflow_speed", "rms_rel_error", "max_rel_error")
+            }
+            for r in fit.rows
+        ],
+        "best_fit": {
+            "form": fit.best.form,
+            "maxima": fit.best.maxima,
+            "inflow_speed": fit.best.inflow_speed,
+        },
+        "gravity": gravity,
+        "t0_study": study.summary(),
+        "first_frequency_hz": float(modes.frequencies_hz[0]),
+    }
+    md = _markdown(cfg, t1, t2, fit, gravity, study, modes)
+    write(
+        "config.toml", dumps(cfg, header="Resolved configuration of this dragonwing reproduce run.")
+    )
+    write("report.md", md)
+    write("report.html", _to_html(md, images))
+    done("report")
+    seconds["total"] = time.perf_counter() - t_start
+    say(f"dragonwing reproduce: wrote {len(files)} files to {out} in {seconds['total']:.1f} s")
+    return ReproduceResult(out, tuple(files), summary, seconds)
+
+
+def _increments(values) -> str:
+    """Increments of xi over the distinct v_l / p0 ratios, for the cells in PAPER_CELLS order."""
+    xi = dict(zip(PAPER_CELLS, values, strict=True))
+    by_ratio = sorted({vl / p0: x for (p0, vl), x in xi.items()}.items())
+    return ", ".join(f"{b[1] - a[1]:.4f}" for a, b in itertools.pairwise(by_ratio))
+
+
+def _fmt(x: float, digits: int = 4) -> str:
+    return f"{x:.{digits}f}"
+
+
+def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
+    d, air, lift, load = cfg.discretisation, cfg.air, cfg.lift, cfg.load
+    s = study.summary()
+    T = study.period
+    best = fit.best
+    lines = [
+        '# dragonwing: reproduction of "Impact Dynamics of a Dragonfly Wing"',
+        "",
+        f"dragonwing {__version__}. Discretisation: {d.basis} basis, {d.form} form, "
+        f"{d.nx} x {d.ny} terms, {d.roots} roots. Lift: chord reading `{lift.chord}`, maxima "
+        f"reading `{lift.maxima}`, static baseline `{lift.static_method}`, "
+        f"u0 = {air.inflow_speed:g} m/s, Delta t = {air.averaging_time:g} s. "
+        f"Pulse t0 = {load.duration:g} s, window 0 to {cfg.time.end:g} s "
+        f"({cfg.time.samples} samples), plate weight in the load: {load.include_weight}. "
+        f"First natural frequency {modes.frequencies_hz[0]:.2f} Hz (T = {1e3 * T:.4f} ms).",
+        "",
+        "Repeat this run with `dragonwing reproduce --config config.toml`.",
+        "",
+        "## Tables 1 and 2: the lift ratio xi (Eq. 30)",
+        "",
+    ]
+    for t in (t1, t2):
+        lines += [f"Table {t.number}:", ""]
+        lines.append(_md_table(
+            ["p0 [Pa]", "v_l [1/s]", "xi paper", "xi dragonwing", "rel. error"],
+            [(f"{r.pressure:g}", f"{r.velocity_gradient:g}", _fmt(r.xi_paper), _fmt(r.xi_model),
+              f"{100 * r.rel_error:+.2f} %") for r in t.rows],
+        ))  # fmt: skip
+        lines += ["", f"![Table {t.number}: paper vs dragonwing](figures/table{t.number}.png)", ""]
+    errs = np.array([r.rel_error for r in t1.rows + t2.rows])
+    lines += [
+        f"Largest deviation from the paper: {100 * np.abs(errs).max():.2f} % "
+        f"(RMS over the five distinct cells {100 * best.rms_rel_error:.2f} % at the fitted u0). "
+        "The paper's values cannot be matched to their 4 printed decimals with any single u0 "
+        "(nor with any reading below). With the weight term off, xi depends on r = v_l / p0 "
+        "alone; the increments of xi between the distinct ratios r = 0.002, 0.004, 0.02, 0.04 "
+        f"are {_increments(PAPER_CELLS.values())} in the paper and "
+        f"{_increments(c[3] for c in best.cells)} in the model at the fitted u0: "
+        "the shapes of the two curves differ, which no single u0 can absorb. "
+        "The model does reproduce every qualitative statement of §5: xi > 1, xi falling with the "
+        "load at fixed v_l, xi rising with v_l at fixed p0.",
+        "",
+        "## The u0 study",
+        "",
+        "The paper never gives the incoming-flow speed u0. It is fitted, one parameter, by least "
+        "squares of the relative errors over the five distinct cells of Tables 1-2, for every "
+        "reading of the maxima and both stiffness forms (`tables/u0_fit.csv`):",
+        "",
+        _md_table(
+            ["form", "maxima reading", "fitted u0 [m/s]", "RMS rel. error", "max rel. error"],
+            [
+                (
+                    r.form,
+                    r.maxima,
+                    "undetermined" if not np.isfinite(r.inflow_speed) else f"{r.inflow_speed:.4f}",
+                    f"{100 * r.rms_rel_error:.2f} %",
+                    f"{100 * r.max_rel_error:.2f} %",
+                )
+                for r in fit.rows
+            ],
+        ),
+        "",
+        f"Best: form `{best.form}`, reading `{best.maxima}`, u0 = {best.inflow_speed:.4f} m/s "
+        f"(RMS {100 * best.rms_rel_error:.2f} %). The `displacement` reading (d/dt of a "
+        "time-independent w_m is zero) gives xi close to 2 for every cell and cannot reach the "
+        "paper's 4-5.5 at any u0: the paper's ratio must contain a velocity term. The fitted u0 "
+        "is a plausible take-off flow speed of order 1-2 m/s in every velocity reading.",
+        "",
+        "![u0 fit: every reading at its fitted u0](figures/u0_fit.png)",
+        "",
+        "## Why two cells of Tables 1 and 2 agree to the 4th decimal",
+        "",
+        "Table 1 (p0 = 1, v_l = 0.02) gives 4.4935 and Table 2 (p0 = 5, v_l = 0.1) gives 4.4934. "
+        "Both cells have v_l / p0 = 0.02. Without the weight term the model is linear and "
+        "homogeneous in (p0, v_l): w(p0, v_l) = p0 w(1, v_l / p0), and w_s is proportional to "
+        "p0, so xi depends on v_l / p0 alone and the two cells are equal exactly. dragonwing "
+        f"gives {gravity['xi_1_0.02_weight_False']:.10f} and "
+        f"{gravity['xi_5_0.1_weight_False']:.10f}. With the plate weight rho h g = "
+        f"{cfg.plate.areal_density * load.gravity:.3f} Pa added to the load (Eq. 16), which "
+        "is of the same size as p0 and does not scale with it, they become "
+        f"{gravity['xi_1_0.02_weight_True']:.4f} and {gravity['xi_5_0.1_weight_True']:.4f}. "
+        "The paper's near-equality (a difference of 1 in the 4th decimal, i.e. rounding or "
+        "sampling) therefore shows that its Tables were computed **without** the weight term "
+        "of Eq. (16); dragonwing's default `load.include_weight = false` follows.",
+        "",
+        "## The t0 study and the §5 claim",
+        "",
+        f'The paper: "When t0 >= 0.001273 s = T0/2 = {T0_CLAIM_RATIO} T ... the peak value of '
+        'the lift force ... can be obtained." This implies T = 0.001273 / 0.3159 = '
+        f"{1e3 * s['paper_period_s']:.4f} ms (f1 = {1 / s['paper_period_s']:.1f} Hz) and "
+        f"T0 = {1e3 * s['paper_lift_period_s']:.3f} ms. The model's first period is "
+        f"T = {1e3 * T:.4f} ms (f1 = {1 / T:.1f} Hz), "
+        f"{100 * (T / s['paper_period_s'] - 1):+.1f} % from the paper's; 0.001273 s is "
+        f"{s['claim_t0_over_model_T']:.4f} of the model's T.",
+        "",
+        f"- The maximum tip deflection grows with t0 until t0 = {s['phase_one_peak_over_T']:.3f} "
+        f"T ({1e3 * s['phase_one_peak_s']:.3f} ms), the time of the Phase I peak, and stays "
+        f"within 1 % of its long-pulse value for t0 >= "
+        f"{s['displacement_saturates_at_t0_over_T']:.3f} T.",
+        f"- The maximum of L(t) (Eq. 31) and xi first peak at t0 = "
+        f"{s['lift_first_peaks_at_t0_over_T']:.3f} T and "
+        f"{s['xi_first_peaks_at_t0_over_T']:.3f} T, and do **not** stay there: they fall again "
+        "as t0 approaches T, and recur with period T in t0, because the free vibration after "
+        "the pulse is largest when the load is released near the maximum deflection.",
+        f"- The circulatory lift (proportional to int dw/dt dx) first peaks at t = "
+        f"{s['velocity_peak_over_T']:.3f} T under a long pulse; the model's lift period is T.",
+        "",
+        "Verdict: the model supports the claim only in the weak sense that pulses shorter than "
+        "about half a period give less deflection and lift; the saturation point is near "
+        "t0 = T/2, not 0.3159 T, and the lift is periodic, not monotone, in t0. The paper's "
+        "numbers are consistent with T0/2 read as the time of the first lift peak (T0 the "
+        "period of L(t)) only if its T0 differs from T, which the linear model cannot produce "
+        "(L(t) oscillates at the plate frequencies).",
+        "",
+        "![t0 study](figures/t0_study.png)",
+        "",
+        "## Figures 7-15",
+        "",
+    ]
+    for n, modname in FIGURES.items():
+        lines += [f"![Fig. {n}](figures/{modname}.png)", ""]
+    lines += [
+        "## Open points of the paper and the decisions taken",
+        "",
+        "- **u0** (never given): fitted to Tables 1-2, see the u0 study; default "
+        f"{air.inflow_speed:g} m/s.",
+        "- **Delta t** (never given): cancels in xi; sets L_s and L_m. Default "
+        f"{air.averaging_time:g} s, about half the first period (the time from rest to the "
+        "first maximum under a step load).",
+        '- **Eq. (15)** (garbled): `form = "ritz"` (energy form with Poisson and twisting '
+        'terms, symmetric) is the default; `form = "galerkin"` (phi_i times the biharmonic '
+        "of phi_j, no nu, no twisting energy: torsion modes fall onto the bending frequencies) "
+        "is available. The u0 fit prefers ritz.",
+        "- **Weight rho h g in Eq. (16)**: off by default; the equal cells of Tables 1-2 show "
+        "the paper's tables exclude it (above).",
+        f"- **Maxima w_m and the rate of w_m in Eq. (30)**: reading `{lift.maxima}` (the best "
+        "fit); `pointwise`, `integral`, `combined`, `displacement` are options.",
+        f"- **Chord position of w**: `{lift.chord}`; `chord_average` is an option.",
+        f"- **t0 of Tables 1-2 and the window** (never given): t0 = {load.duration:g} s, "
+        f"window {cfg.time.end:g} s (the load stays on through the window, a step load).",
+        "- **The t0 claim**: see the t0 study.",
+        "- **N_l, N_b** (never given): 10 x 10 beam-function terms for the reproduction.",
+        '- **Roots of Eqs. (18)-(19)**: exact roots by default; `roots = "paper"` uses the '
+        "printed 5-6 digit constants.",
+        "- **Eqs. (20)-(21)**: the initial state is projected with the mass matrix; for "
+        "orthonormal beam functions this equals the printed diagonal form.",
+        "- **v_l** has units of 1/s (initial velocity v_l x).",
+        "- **Eq. (25) to (26)**: an exact identity (sin theta cos theta u^2 = v u0), not a "
+        "small-angle step; the full Kutta-Joukowski magnitude of Eq. (24) is larger by "
+        "sqrt(1 + (v/u0)^2).",
+        "- **Eq. (8) and Appendix A** (damaged): re-derived, see `docs/chang.md`; the static "
+        f"baseline here is `{lift.static_method}`.",
+        "",
+    ]
+    return "\n".join(lines)

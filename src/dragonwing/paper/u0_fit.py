@@ -1,0 +1,154 @@
+"""The u0 study: fit the incoming-flow speed to Tables 1-2 for every reading.
+
+The paper never gives u0. With every other parameter fixed, xi of Eq. (30) is
+
+    xi(u0) = A + B / u0,   A = int w_m / int w_s,   B = b int dw_m/dt / (4 int w_s)
+
+for the ``pointwise``, ``integral`` and ``displacement`` readings (B = 0 for the
+last, so u0 is then undetermined), and a piecewise form of the same for
+``combined`` (the time of the maximum depends on u0). u0 is fitted, one
+parameter, by least squares of the *relative* errors over the five distinct
+cells of Tables 1-2 (closed form in s = 1/u0 for the first three readings, a
+bounded scalar search for ``combined``), for each stiffness form.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from ..lift import MAXIMA, LiftResult, compute_lift, lift_ratio
+from ..params import FORM_CHOICES, Config
+from . import PAPER_CELLS, case
+
+__all__ = ["FitRow", "U0Fit", "compute", "plot"]
+
+
+@dataclass(frozen=True)
+class FitRow:
+    """Fit of one (form, reading).
+
+    Attributes
+    ----------
+    form, maxima : str
+        Stiffness form and reading of the maxima.
+    inflow_speed : float
+        Fitted u0 [m/s] (NaN when xi does not depend on u0).
+    rms_rel_error, max_rel_error : float
+        Over the distinct cells [-].
+    cells : tuple of (p0, v_l, xi_paper, xi_model)
+    """
+
+    form: str
+    maxima: str
+    inflow_speed: float
+    rms_rel_error: float
+    max_rel_error: float
+    cells: tuple[tuple[float, float, float, float], ...]
+
+
+@dataclass(frozen=True)
+class U0Fit:
+    """All fits; ``best`` is the (form, reading) with the smallest RMS error."""
+
+    rows: tuple[FitRow, ...]
+    chord: str
+
+    @property
+    def best(self) -> FitRow:
+        fitted = [r for r in self.rows if np.isfinite(r.inflow_speed)]
+        return min(fitted, key=lambda r: r.rms_rel_error)
+
+    def row(self, form: str, maxima: str) -> FitRow:
+        return next(r for r in self.rows if r.form == form and r.maxima == maxima)
+
+
+def _xi(res: LiftResult, u0: float, chord_length: float, maxima: str) -> float:
+    return lift_ratio(res.history, u0, chord_length, maxima)[0]
+
+
+def fit_cells(results: dict, chord_length: float, maxima: str) -> float:
+    """Least-squares u0 [m/s] for precomputed lift results per cell (NaN if undetermined)."""
+    cells = list(PAPER_CELLS.items())
+    if maxima == "displacement":
+        return float("nan")
+    if maxima in ("pointwise", "integral"):
+        A, B = np.empty(len(cells)), np.empty(len(cells))
+        for i, (k, _) in enumerate(cells):
+            r = results[k]
+            _, int_w, int_v = lift_ratio(r.history, 1.0, chord_length, maxima)
+            A[i], B[i] = int_w / r.int_ws, chord_length * int_v / (4 * r.int_ws)
+        c = np.array([v for _, v in cells])
+        s = np.sum(B / c * (1 - A / c)) / np.sum((B / c) ** 2)
+        return float(1.0 / s)
+
+    def objective(log_u: float) -> float:
+        u = np.exp(log_u)
+        return sum((_xi(results[k], u, chord_length, maxima) / v - 1) ** 2 for k, v in cells)
+
+    grid = np.linspace(np.log(0.05), np.log(50.0), 200)
+    start = grid[int(np.argmin([objective(g) for g in grid]))]
+    res = minimize_scalar(objective, bounds=(start - 0.05, start + 0.05), method="bounded")
+    return float(np.exp(res.x))
+
+
+def compute(base: Config | None = None, forms=FORM_CHOICES, maxima=tuple(MAXIMA)) -> U0Fit:
+    """Fit u0 for each stiffness form and each reading of the maxima.
+
+    Parameters
+    ----------
+    base : Config, optional
+        Everything but p0, v_l and the readings; defaults to :class:`Config()`.
+    """
+    base = Config() if base is None else base
+    rows = []
+    b = base.plate.width
+    for form in forms:
+        cfg_form = replace(base, discretisation=replace(base.discretisation, form=form))
+        results = {key: compute_lift(case(cfg_form, *key)) for key in PAPER_CELLS}
+        for reading in maxima:
+            u0 = fit_cells(results, b, reading)
+            u_eval = u0 if np.isfinite(u0) else 1.0
+            cells = tuple(
+                (p0, vl, paper, _xi(results[(p0, vl)], u_eval, b, reading))
+                for (p0, vl), paper in PAPER_CELLS.items()
+            )
+            rel = np.array([m / p - 1 for _, _, p, m in cells])
+            rows.append(
+                FitRow(
+                    form,
+                    reading,
+                    u0,
+                    float(np.sqrt(np.mean(rel**2))),
+                    float(np.abs(rel).max()),
+                    cells,
+                )
+            )
+    return U0Fit(tuple(rows), base.lift.chord)
+
+
+def plot(fit: U0Fit, ax=None):
+    """Paper vs model xi for every (form, reading) at its fitted u0; returns the Axes."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.0, 4.0))
+    labels = [f"p0={p0:g}\nv_l={vl:g}" for (p0, vl) in PAPER_CELLS]
+    xpos = np.arange(len(labels))
+    ax.plot(xpos, list(PAPER_CELLS.values()), "ks", ms=8, label="paper", zorder=5)
+    for r in fit.rows:
+        if not np.isfinite(r.inflow_speed) and r.maxima != "displacement":
+            continue
+        u = "" if not np.isfinite(r.inflow_speed) else f", u0={r.inflow_speed:.3g} m/s"
+        ax.plot(xpos, [c[3] for c in r.cells], marker="o", lw=1, label=f"{r.form}/{r.maxima}{u}")
+    ax.set_xticks(xpos, labels, fontsize=8)
+    ax.set_ylabel("lift ratio xi [-]")
+    ax.set_title("Tables 1-2: paper vs model at the fitted u0")
+    ax.legend(fontsize=6, ncol=2)
+    ax.grid(alpha=0.3)
+    return ax
