@@ -159,6 +159,11 @@ def _static(cfg: Config):
     if cfg.static.method == "chang":
         from .static_chang import solve_chang
 
+        if cfg.load.include_weight:
+            raise ParameterError(
+                "static.method", "chang", "'ritz' when load.include_weight is true (the series "
+                "is for q = q0 x / l only)"
+            )  # fmt: skip
         return solve_chang(cfg.plate, cfg.load.pressure, cfg.static.series_terms)
     return static_solution(cfg)
 

@@ -458,7 +458,7 @@ def _check_pressure(pressure: Any) -> float:
     return value
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ChangSolution:
     """Truncated superposition series for the clamped-free-free-free plate under ``q0 x / l``.
 
@@ -848,8 +848,8 @@ def solve_chang(
     --------
     >>> from dragonwing.params import Plate
     >>> sol = solve_chang(Plate(), 1.0)
-    >>> round(sol.tip_deflection * 1e7, 3)
-    8.844
+    >>> round(sol.tip_deflection * 1e7, 4)  # [1e-7 m] per Pa
+    8.8448
     """
     if not isinstance(plate, Plate):
         raise ParameterError("plate", plate, "a dragonwing.params.Plate instance")
