@@ -75,11 +75,12 @@ def test_roots_match_published_values():
         beam_roots("clamped_free", 3), [1.87510407, 4.69409113, 7.85475744], atol=1e-8
     )
     np.testing.assert_allclose(beam_roots("free_free", 2), [4.73004074, 7.85320462], atol=1e-8)
-    # the roots satisfy cos L cosh L = -1 / +1 to round-off in the scaled form
+    # the roots satisfy cos L cosh L = -1 / +1 in the scaled form to the last bit of L
+    # (|d/dL cos L| <= 1, so the residual can be no smaller than ~ one spacing of L)
     for r in beam_roots("clamped_free", 30):
-        assert abs(math.cos(r) + 1 / math.cosh(r)) < 1e-14
+        assert abs(math.cos(r) + 1 / math.cosh(r)) <= 2 * np.spacing(r)
     for r in beam_roots("free_free", 30):
-        assert abs(math.cos(r) - 1 / math.cosh(r)) < 1e-14
+        assert abs(math.cos(r) - 1 / math.cosh(r)) <= 2 * np.spacing(r)
 
 
 @pytest.mark.parametrize("family,length", [("clamped_free", L), ("free_free", B)])

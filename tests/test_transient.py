@@ -188,3 +188,15 @@ def test_bad_times_and_duration_rejected():
         sol.modal([np.nan])
     with pytest.raises(ParameterError, match="load.duration"):
         solve_impulse(sol.modes, np.zeros(100), -1.0)
+
+
+def test_precomputed_trig_gives_the_same_history():
+    """modal(times, trig=(cos, sin)) (angle addition in Phase II) equals direct evaluation."""
+    sol = impulse_solution(cfg_with(t0=0.0021))
+    t = np.linspace(0, 0.01, 501)
+    k = sol.active
+    w = sol.modes.angular_frequencies[k]
+    direct = sol.modal(t, k)
+    reused = sol.modal(t, k, (np.cos(np.outer(t, w)), np.sin(np.outer(t, w))))
+    for a, b in ((direct.q, reused.q), (direct.qdot, reused.qdot), (direct.qddot, reused.qddot)):
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(a).max()

@@ -51,7 +51,6 @@ from functools import lru_cache
 from typing import Literal, Protocol
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .errors import ParameterError
 from .params import ROOTS_CHOICES, check_choice
@@ -104,6 +103,21 @@ class Basis1D(Protocol):
         ...
 
 
+def _bisect(f: Callable[[float], float], lo: float, hi: float) -> float:
+    """Root of f in [lo, hi] (a sign change) by bisection to the last bit."""
+    flo = f(lo)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        fmid = f(mid)
+        if (fmid > 0) == (flo > 0):
+            lo, flo = mid, fmid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
 def _cantilever_equation(L: float) -> float:
     # cos L cosh L + 1 = 0, divided by cosh L.
     return math.cos(L) + 2.0 * math.exp(-L) / (1.0 + math.exp(-2.0 * L))
@@ -148,7 +162,7 @@ def beam_roots(family: Family, n: int, roots: str = "exact") -> tuple[float, ...
         if roots == "paper":
             out.append(printed[k - 1] if k <= len(printed) else guess)
         else:
-            out.append(brentq(equation, guess - 1.0, guess + 1.0, xtol=1e-15, rtol=1e-15))
+            out.append(_bisect(equation, guess - 1.0, guess + 1.0))
     return tuple(out)
 
 

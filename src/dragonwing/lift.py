@@ -53,6 +53,7 @@ sets L_s and L_m [N].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Literal
 
 import numpy as np
@@ -314,9 +315,23 @@ def compute_lift(config: Config, solution: ImpulseSolution | None = None) -> Lif
     solution : ImpulseSolution, optional
         A precomputed response to ``config`` (recomputed when omitted).
     """
+    if solution is None:
+        return _cached_lift(config)
+    return _compute_lift(config, solution)
+
+
+@lru_cache(maxsize=16)
+def _cached_lift(config: Config) -> LiftResult:
     from .model import impulse_solution
 
-    sol = impulse_solution(config) if solution is None else solution
+    result = _compute_lift(config, impulse_solution(config))
+    for value in vars(result).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False  # shared between callers
+    return result
+
+
+def _compute_lift(config: Config, sol: ImpulseSolution) -> LiftResult:
     opts, air, plate = config.lift, config.air, config.plate
     x, wq = gauss_rule(opts.span_points, plate.length)
     k = sol.active

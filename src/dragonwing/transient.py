@@ -109,7 +109,7 @@ class ImpulseSolution:
         amp = amp + np.abs(self.q0) + np.abs(self.v0) / self.modes.angular_frequencies
         return np.flatnonzero(amp > 1e-13 * amp.max()) if amp.max() > 0 else np.arange(0)
 
-    def modal(self, times, modes: np.ndarray | None = None) -> ModalHistory:
+    def modal(self, times, modes: np.ndarray | None = None, trig=None) -> ModalHistory:
         """Modal coordinates at ``times`` [s] (any order, shape (nt,)).
 
         Parameters
@@ -118,6 +118,9 @@ class ImpulseSolution:
         modes : ndarray of int, optional
             Mode indices to evaluate (default: all N); the history has shape
             (nt, len(modes)).
+        trig : tuple of ndarray, optional
+            Precomputed (cos(omega t), sin(omega t)), each shape (nt, len(modes)), for
+            reuse across pulse durations; Phase II then follows by angle addition.
         """
         t = np.atleast_1d(np.asarray(times, dtype=float))
         if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
@@ -128,14 +131,21 @@ class ImpulseSolution:
         n = w.size
         q, qdot, qddot = (np.empty((t.size, n)) for _ in range(3))
         forced = t <= self.duration
+        c0, s0 = np.cos(w * self.duration), np.sin(w * self.duration)
         for mask, tau, a, base, v, force in (
             (forced, t, self.q0[k] - qs, qs, self.v0[k], g),
             (~forced, t - self.duration, self.q1[k], 0.0, self.v1[k], 0.0),
         ):
             if not mask.any():
                 continue
-            wt = np.outer(tau[mask], w)
-            c, s = np.cos(wt), np.sin(wt)
+            if trig is None:
+                wt = np.outer(tau[mask], w)
+                c, s = np.cos(wt), np.sin(wt)
+            elif mask is forced:
+                c, s = trig[0][mask], trig[1][mask]
+            else:  # cos(w (t - t0)), sin(w (t - t0)) by angle addition
+                C, S = trig[0][mask], trig[1][mask]
+                c, s = C * c0 + S * s0, S * c0 - C * s0
             q[mask] = base + a * c + (v / w) * s
             qdot[mask] = v * c - (a * w) * s
             qddot[mask] = force - w**2 * q[mask]

@@ -74,7 +74,10 @@ def plot_table(data: TableData, ax=None, vary: str = "pressure"):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        _, ax = plt.subplots(figsize=(4.5, 3.2))
+        fig, ax = plt.subplots(figsize=(4.5, 3.2))
+        fig.subplots_adjust(
+            left=0.14, right=0.97, bottom=0.12, top=0.9
+        )  # fixed margins: no layout pass
     pos = np.arange(len(data.rows))
     labels = [
         f"p0={r.pressure:g} Pa" if vary == "pressure" else f"v_l={r.velocity_gradient:g} 1/s"
@@ -91,5 +94,5 @@ def plot_table(data: TableData, ax=None, vary: str = "pressure"):
         f"Table {data.number} ({data.form}, {data.maxima}, u0 = {data.inflow_speed:.4g} m/s)",
         fontsize=9,
     )
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left")
     return ax

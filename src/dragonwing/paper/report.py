@@ -65,8 +65,43 @@ class ReproduceResult:
 
 def _png(fig) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    fig.savefig(buf, format="png", dpi=100)
     return buf.getvalue()
+
+
+def _render(job: tuple[str, object]) -> bytes:
+    """PNG of ``module.plot(data)`` for a (module name, data) job; closes the figure."""
+    import importlib
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    modname, data = job
+    ax = importlib.import_module(f"{__package__}.{modname}").plot(data)
+    try:
+        return _png(ax.figure)
+    finally:
+        plt.close(ax.figure)
+
+
+def _render_all(jobs: list[tuple[str, object]], workers: int) -> list[bytes]:
+    """Render the figures, in ``workers`` forked processes where the platform allows."""
+    import multiprocessing
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401  (imported once, before forking)
+
+    if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
+        from concurrent.futures import ProcessPoolExecutor
+
+        ctx = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            return list(pool.map(_render, jobs, chunksize=max(1, len(jobs) // workers)))
+    return [_render(job) for job in jobs]
 
 
 def _md_table(headers, rows) -> str:
@@ -148,6 +183,7 @@ def reproduce(
     config: Config | None = None,
     progress: Callable[[str], None] | None = None,
     t0_fractions=None,
+    workers: int | None = None,
 ) -> ReproduceResult:
     """Regenerate Tables 1-2, Figs. 7-15 and the u0 and t0 studies into ``out_dir``.
 
@@ -161,20 +197,20 @@ def reproduce(
         Receives one line per stage (the CLI prints them on stderr).
     t0_fractions : array_like, optional
         t0 / T values of the t0 study (default 0 to 3 by 0.025).
+    workers : int, optional
+        Processes that render the figures (default: 2 where the machine has 2 cores
+        or more and can fork, else 1).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import importlib
-
-    import matplotlib.pyplot as plt
+    import os
 
     cfg = Config() if config is None else config
     say = progress or (lambda msg: print(msg, file=sys.stderr))
+    workers = min(2, os.cpu_count() or 1) if workers is None else max(1, int(workers))
     out = Path(out_dir)
     files: list[Path] = []
     seconds: dict[str, float] = {}
-    images: dict[str, bytes] = {}
+    jobs: list[tuple[str, str, object]] = []  # (file, module, data) to render
 
     def write(rel: str, data) -> None:
         files.append(write_atomic(out / rel, data))
@@ -191,10 +227,7 @@ def reproduce(
     t1, t2 = table1.compute(cfg), table2.compute(cfg)
     write("tables/table1.csv", t1.to_csv())
     write("tables/table2.csv", t2.to_csv())
-    for name, mod, data in (("table1", table1, t1), ("table2", table2, t2)):
-        ax = mod.plot(data)
-        images[f"figures/{name}.png"] = _png(ax.figure)
-        plt.close(ax.figure)
+    jobs += [("figures/table1.png", "table1", t1), ("figures/table2.png", "table2", t2)]
     done("tables")
 
     stage("u0 study")
@@ -205,9 +238,7 @@ def reproduce(
         for r in fit.rows
     ]
     write("tables/u0_fit.csv", "\n".join(lines) + "\n")
-    ax = u0_fit.plot(fit)
-    images["figures/u0_fit.png"] = _png(ax.figure)
-    plt.close(ax.figure)
+    jobs.append(("figures/u0_fit.png", "u0_fit", fit))
     gravity = _gravity_evidence(cfg)
     done("u0 study")
 
@@ -221,23 +252,22 @@ def reproduce(
         )
     ]
     write("tables/t0_study.csv", "\n".join(rows) + "\n")
-    ax = t0_study.plot(study)
-    images["figures/t0_study.png"] = _png(ax.figure)
-    plt.close(ax.figure)
+    jobs.append(("figures/t0_study.png", "t0_study", study))
     done("t0 study")
 
     stage("figures 7-15")
-    for n, modname in FIGURES.items():
-        mod = importlib.import_module(f"{__package__}.{modname}")
-        data = mod.compute(cfg)
+    for modname in FIGURES.values():
+        data = importlib.import_module(f"{__package__}.{modname}").compute(cfg)
         write(f"data/{modname}.csv", data.to_csv())
-        ax = mod.plot(data)
-        images[f"figures/{modname}.png"] = _png(ax.figure)
-        plt.close(ax.figure)
-        del n
+        jobs.append((f"figures/{modname}.png", modname, data))
+    done("figures 7-15")
+
+    stage("rendering")
+    pngs = _render_all([(mod, data) for _, mod, data in jobs], workers)
+    images = {rel: png for (rel, _, _), png in zip(jobs, pngs, strict=True)}
     for rel, png in images.items():
         write(rel, png)
-    done("figures 7-15")
+    done("rendering")
 
     stage("report")
     modes = build_modes(cfg.plate, cfg.discretisation)

@@ -142,18 +142,27 @@ def compute(
     tip = span_shape(system, np.array([p.length]), "midchord") @ modes.vectors[:, k]
     ws_int = float(static_line(base, x, opts.chord, opts.static_method) @ wq)
     out_w, out_l, out_xi = [], [], []
+    # one time grid for the whole sweep (each t0 uses a prefix of it), so that
+    # cos(omega t) and sin(omega t) are evaluated once
+    dt = T / samples_per_period
+    t_all = np.arange(0.0, (fractions.max() + after) * T + dt, dt)
+    w_k = modes.angular_frequencies[k]
+    trig_all = (np.cos(np.outer(t_all, w_k)), np.sin(np.outer(t_all, w_k)))
     for frac in fractions:
         t0 = frac * T
-        t_end = t0 + after * T
-        t = np.union1d(np.linspace(0, t_end, int(samples_per_period * t_end / T) + 1), [t0])
-        h = solve_impulse(modes, f, t0, d0, v0).modal(t, k)
-        w, v, a = h.q @ S.T, h.qdot @ S.T, h.qddot @ S.T
+        n = int(np.searchsorted(t_all, t0 + after * T, side="right"))
+        sol = solve_impulse(modes, f, t0, d0, v0)
+        h = sol.modal(t_all[:n], k, (trig_all[0][:n], trig_all[1][:n]))
+        h_end = sol.modal([t0], k)  # the end of the pulse, as a sample
+        q, qd, qdd = (np.vstack([a, b]) for a, b in zip((h.q, h.qdot, h.qddot),
+                                                         (h_end.q, h_end.qdot, h_end.qddot),
+                                                         strict=True))  # fmt: skip
+        w, v, a = q @ S.T, qd @ S.T, qdd @ S.T
         hist = SpanHistory.from_samples(w, v, wq, ws_int)
         out_xi.append(lift_ratio(hist, air.inflow_speed, p.width, opts.maxima)[0])
-        out_l.append(
-            time_resolved_lift(hist.span_v, a @ wq, air.inflow_speed, air.density, p.width).max()
-        )
-        out_w.append(float((h.q @ tip.T).max()))
+        lift = time_resolved_lift(hist.span_v, a @ wq, air.inflow_speed, air.density, p.width)
+        out_l.append(lift.max())
+        out_w.append(float((q @ tip.T).max()))
     # the Phase I peak under a pulse longer than the observation
     t = np.linspace(0, 1.5 * T, 6001)
     h_long = solve_impulse(modes, f, 10 * T, d0, v0).modal(t, k)
@@ -180,7 +189,10 @@ def plot(study: T0Study, ax=None):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        _, ax = plt.subplots(figsize=(5.5, 3.6))
+        fig, ax = plt.subplots(figsize=(5.5, 3.6))
+        fig.subplots_adjust(
+            left=0.12, right=0.97, bottom=0.13, top=0.91
+        )  # fixed margins: no layout pass
     fr = study.fractions
     ax.plot(
         fr, study.max_tip_deflection / study.max_tip_deflection.max(), label="max tip w / its max"
@@ -196,5 +208,5 @@ def plot(study: T0Study, ax=None):
         f"t0 study, p0 = 5 Pa, v_l = 0.02 1/s, T = {1e3 * study.period:.3f} ms", fontsize=9
     )
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper right")
     return ax

@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from ..lift import MAXIMA, LiftResult, compute_lift, lift_ratio
 from ..params import FORM_CHOICES, Config
@@ -90,8 +89,24 @@ def fit_cells(results: dict, chord_length: float, maxima: str) -> float:
 
     grid = np.linspace(np.log(0.05), np.log(50.0), 200)
     start = grid[int(np.argmin([objective(g) for g in grid]))]
-    res = minimize_scalar(objective, bounds=(start - 0.05, start + 0.05), method="bounded")
-    return float(np.exp(res.x))
+    return float(np.exp(_golden(objective, start - 0.05, start + 0.05)))
+
+
+def _golden(f, lo: float, hi: float, tol: float = 1e-10) -> float:
+    """Minimiser of a unimodal f on [lo, hi] by golden-section search."""
+    g = (np.sqrt(5.0) - 1.0) / 2.0
+    c, d = hi - g * (hi - lo), lo + g * (hi - lo)
+    fc, fd = f(c), f(d)
+    while hi - lo > tol:
+        if fc < fd:
+            hi, d, fd = d, c, fc
+            c = hi - g * (hi - lo)
+            fc = f(c)
+        else:
+            lo, c, fc = c, d, fd
+            d = lo + g * (hi - lo)
+            fd = f(d)
+    return 0.5 * (lo + hi)
 
 
 def compute(base: Config | None = None, forms=FORM_CHOICES, maxima=tuple(MAXIMA)) -> U0Fit:
@@ -137,7 +152,10 @@ def plot(fit: U0Fit, ax=None):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        _, ax = plt.subplots(figsize=(6.0, 4.0))
+        fig, ax = plt.subplots(figsize=(6.0, 4.0))
+        fig.subplots_adjust(
+            left=0.1, right=0.97, bottom=0.14, top=0.92
+        )  # fixed margins: no layout pass
     labels = [f"p0={p0:g}\nv_l={vl:g}" for (p0, vl) in PAPER_CELLS]
     xpos = np.arange(len(labels))
     ax.plot(xpos, list(PAPER_CELLS.values()), "ks", ms=8, label="paper", zorder=5)
@@ -149,6 +167,6 @@ def plot(fit: U0Fit, ax=None):
     ax.set_xticks(xpos, labels, fontsize=8)
     ax.set_ylabel("lift ratio xi [-]")
     ax.set_title("Tables 1-2: paper vs model at the fitted u0")
-    ax.legend(fontsize=6, ncol=2)
+    ax.legend(fontsize=6, ncol=2, loc="upper left")
     ax.grid(alpha=0.3)
     return ax
