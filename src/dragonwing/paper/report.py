@@ -93,7 +93,7 @@ def _render_all(jobs: list[tuple[str, object]], workers: int) -> list[bytes]:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot  # noqa: F401  (imported once, before forking)
+    import matplotlib.pyplot  # imported once, before forking
 
     if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
         from concurrent.futures import ProcessPoolExecutor
