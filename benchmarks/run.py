@@ -33,11 +33,11 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the CLI does; see drago
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from dragonwing import Config, Plate
+from dragonwing import Config, Discretisation, Plate
 from dragonwing.assembly import assemble
 from dragonwing.basis import make_basis
 from dragonwing.model import build_system, impulse_solution, initial_vectors, load_vector
-from dragonwing.modes import solve_modes
+from dragonwing.modes import natural_frequencies, solve_modes
 from dragonwing.sweep import lift_ratio_sweep
 
 HERE = Path(__file__).resolve().parent
@@ -55,9 +55,10 @@ def median_time(func, repeats: int) -> float:
 
 
 def dragonwing_frequencies(plate: Plate, nx: int, ny: int) -> np.ndarray:
-    """First six frequencies [Hz] from scratch (basis, assembly, eigensolver; no caches)."""
+    """First six frequencies [Hz]: basis, assembly and eigenvalues (the dimensionless 1-D
+    quadrature tables are cached per family size, as in any run after the first)."""
     basis = make_basis("legendre", plate.length, plate.width, nx, ny)
-    return solve_modes(assemble(plate, basis, "ritz")).frequencies_hz[:6]
+    return natural_frequencies(assemble(plate, basis, "ritz"), 6)[0]
 
 
 def bench_modal(tiny: bool, repeats: int) -> dict:
@@ -97,7 +98,7 @@ def bench_modal(tiny: bool, repeats: int) -> dict:
 
 def bench_transient(tiny: bool, repeats: int) -> dict:
     n_t, n_x = (2001, 21) if tiny else (20001, 101)
-    cfg = Config()
+    cfg = Config(discretisation=Discretisation(nx=4, ny=3)) if tiny else Config()
     p = cfg.plate
     t = np.linspace(0.0, cfg.time.end, n_t)
     x = np.linspace(0.0, p.length, n_x)
@@ -111,7 +112,7 @@ def bench_transient(tiny: bool, repeats: int) -> dict:
         modes = solve_modes(system)
         d0, v0 = initial_vectors(system, cfg.initial)
         sol = solve_impulse(modes, load_vector(system, cfg.load), cfg.load.duration, d0, v0)
-        return sol.response(x, y, t).displacement
+        return sol.displacement(x, y, t)
 
     exact = modal_solution()
     t_dw = median_time(modal_solution, repeats)

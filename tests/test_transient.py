@@ -200,3 +200,34 @@ def test_precomputed_trig_gives_the_same_history():
     reused = sol.modal(t, k, (np.cos(np.outer(t, w)), np.sin(np.outer(t, w))))
     for a, b in ((direct.q, reused.q), (direct.qdot, reused.qdot), (direct.qddot, reused.qddot)):
         assert np.abs(a - b).max() <= 1e-10 * np.abs(a).max()
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    nt=st.integers(2, 3000),
+    start=st.floats(0.0, 0.01),
+    span=st.floats(1e-6, 0.05),
+)
+def test_fast_cos_sin_matches_direct_evaluation(nt, start, span):
+    """The blocked-exponential cos/sin on uniform grids agrees with np.cos/np.sin to the
+    accuracy the phase w t itself carries (a few ulp of w t)."""
+    from dragonwing.transient import cos_sin
+
+    w = np.array([1.0, 1.5e3, 2.3e4, 3.1e5, 2.0e6])
+    t = np.linspace(start, start + span, nt)
+    c, s = cos_sin(t, w)
+    phase = np.outer(t, w)
+    tol = 64 * np.finfo(float).eps * max(1.0, phase.max())
+    assert np.abs(c - np.cos(phase)).max() <= tol
+    assert np.abs(s - np.sin(phase)).max() <= tol
+
+
+def test_displacement_only_equals_full_response():
+    cfg = cfg_with(t0=0.003)
+    sol = impulse_solution(cfg)
+    x = np.linspace(0, cfg.plate.length, 7)
+    t = np.linspace(0, 0.01, 1001)
+    full = sol.response(x, cfg.plate.width / 2, t).displacement
+    np.testing.assert_allclose(
+        sol.displacement(x, cfg.plate.width / 2, t), full, rtol=1e-13, atol=0
+    )

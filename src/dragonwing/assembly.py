@@ -48,9 +48,10 @@ Loads (Eq. 16) and initial conditions (Eqs. 20-22) are all separable,
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 import scipy.linalg as sla
@@ -94,11 +95,27 @@ class Moments:
 
 
 def moments(family: Basis1D, order: int | None = None) -> Moments:
-    """Quadrature data of a 1-D family (``order`` Gauss points; default from the family)."""
+    """Quadrature data of a 1-D family (``order`` Gauss points; default from the family).
+
+    A family on [0, L] is the unit-interval family with s = L sigma, so its nodes and
+    weights scale with L and its k-th derivatives with L^-k. The unit-interval data are
+    cached per family type and size, and only rescaled here.
+    """
     order = family.quadrature_order if order is None else order
-    s, w = gauss_rule(order, family.length)
-    values = np.stack([family(s, k) for k in range(5)])
-    return Moments(s, w, values)
+    L = family.length
+    try:
+        unit = _unit_moments(dataclasses.replace(family, length=1.0), order)
+    except (TypeError, ValueError):  # not a frozen dataclass with a length field
+        s, w = gauss_rule(order, L)
+        return Moments(s, w, np.stack([family(s, k) for k in range(5)]))
+    scale = L ** -np.arange(5.0)
+    return Moments(unit.nodes * L, unit.weights * L, unit.values * scale[:, None, None])
+
+
+@lru_cache(maxsize=128)
+def _unit_moments(unit_family: Basis1D, order: int) -> Moments:
+    s, w = gauss_rule(order, 1.0)
+    return Moments(s, w, np.stack([unit_family(s, k) for k in range(5)]))
 
 
 @dataclass(frozen=True)

@@ -161,3 +161,43 @@ def solve_modes(system: SystemMatrices) -> Modes:
     V = V * signs
     left = left * signs[:, None]
     return Modes(system, np.sqrt(eigvals), V, left)
+
+
+def natural_frequencies(system: SystemMatrices, count: int = 6) -> tuple[np.ndarray, tuple]:
+    """The lowest ``count`` natural frequencies [Hz] and their kinds, without mode shapes.
+
+    Solves only the eigenvalues wanted, per chordwise parity block (even: bending,
+    odd: torsion), from the inverse pencil M v = mu K v. Symmetric (ritz) systems only;
+    agrees with :func:`solve_modes` to round-off.
+
+    Returns
+    -------
+    frequencies : ndarray, shape (count,)
+        [Hz], ascending.
+    kinds : tuple of str, length count
+    """
+    if not system.symmetric:
+        modes = solve_modes(system)
+        return modes.frequencies_hz[:count], modes.kinds[:count]
+    if not (isinstance(count, int) and 1 <= count <= system.M.shape[0]):
+        raise ParameterError("count", count, f"an integer from 1 to {system.M.shape[0]}")
+    blocks = _parity_blocks(system)
+    parity = system.basis.chord_parity()
+    values, kinds = [], []
+    for idx in blocks:
+        m = min(count, idx.size)
+        mu = sla.eigh(
+            system.M[np.ix_(idx, idx)],
+            system.K[np.ix_(idx, idx)],
+            eigvals_only=True,
+            subset_by_index=[idx.size - m, idx.size - 1],
+        )
+        values.append(1.0 / mu)
+        odd = len(blocks) > 1 and parity[idx[0]] < 0
+        kinds += ["torsion" if odd else "bending"] * m
+    omega2 = np.concatenate(values)
+    order = np.argsort(omega2)[:count]
+    if len(blocks) == 1:  # no parity split: classify from the mode shapes
+        modes = solve_modes(system)
+        return modes.frequencies_hz[:count], modes.kinds[:count]
+    return np.sqrt(omega2[order]) / (2 * np.pi), tuple(kinds[i] for i in order)

@@ -25,7 +25,32 @@ import numpy as np
 from .errors import ParameterError
 from .modes import Modes
 
-__all__ = ["ImpulseSolution", "ModalHistory", "Response", "solve_impulse"]
+__all__ = ["ImpulseSolution", "ModalHistory", "Response", "cos_sin", "solve_impulse"]
+
+
+def cos_sin(t: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """cos(w t) and sin(w t), each shape (nt, n), for times t (nt,) and frequencies w (n,).
+
+    On an equally spaced grid t_j = t_0 + j dt (nt >= 64) the values come from
+    exp(i w t_j) = exp(i w (t_0 + a B dt)) exp(i w c dt), j = a B + c, B ~ sqrt(nt): two
+    small tables of exact exponentials and one complex product per entry, which is about
+    three times cheaper than evaluating nt x n sines and cosines and accurate to a few
+    units in the last place of the phase.
+    """
+    t = np.asarray(t, dtype=float)
+    nt = t.size
+    if nt >= 64:
+        dt = (t[-1] - t[0]) / (nt - 1)
+        j = np.arange(nt)
+        if dt > 0 and np.abs(t - (t[0] + j * dt)).max() <= 8 * np.finfo(float).eps * abs(t[-1]):
+            B = int(np.ceil(np.sqrt(nt)))
+            nb = -(-nt // B)
+            outer = np.exp(1j * np.outer(t[0] + np.arange(nb) * (B * dt), w))  # (nb, n)
+            inner = np.exp(1j * np.outer(np.arange(B) * dt, w))  # (B, n)
+            e = (outer[:, None, :] * inner[None, :, :]).reshape(nb * B, w.size)[:nt]
+            return e.real, e.imag
+    wt = np.outer(t, w)
+    return np.cos(wt), np.sin(wt)
 
 
 @dataclass(frozen=True)
@@ -37,13 +62,13 @@ class ModalHistory:
     times : ndarray, shape (nt,)
         [s].
     q, qdot, qddot : ndarray, shape (nt, N)
-        q [kg^1/2 m], its first and second time derivatives.
+        q [kg^1/2 m], its first and second time derivatives (None if not computed).
     """
 
     times: np.ndarray
     q: np.ndarray
-    qdot: np.ndarray
-    qddot: np.ndarray
+    qdot: np.ndarray | None
+    qddot: np.ndarray | None
 
 
 @dataclass(frozen=True)
@@ -109,7 +134,9 @@ class ImpulseSolution:
         amp = amp + np.abs(self.q0) + np.abs(self.v0) / self.modes.angular_frequencies
         return np.flatnonzero(amp > 1e-13 * amp.max()) if amp.max() > 0 else np.arange(0)
 
-    def modal(self, times, modes: np.ndarray | None = None, trig=None) -> ModalHistory:
+    def modal(
+        self, times, modes: np.ndarray | None = None, trig=None, derivatives: int = 2
+    ) -> ModalHistory:
         """Modal coordinates at ``times`` [s] (any order, shape (nt,)).
 
         Parameters
@@ -121,6 +148,8 @@ class ImpulseSolution:
         trig : tuple of ndarray, optional
             Precomputed (cos(omega t), sin(omega t)), each shape (nt, len(modes)), for
             reuse across pulse durations; Phase II then follows by angle addition.
+        derivatives : {0, 1, 2}
+            Highest time derivative computed; the others are returned as None.
         """
         t = np.atleast_1d(np.asarray(times, dtype=float))
         if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
@@ -129,7 +158,9 @@ class ImpulseSolution:
         w, g = self.modes.angular_frequencies[k], self.modal_force[k]
         qs = g / w**2
         n = w.size
-        q, qdot, qddot = (np.empty((t.size, n)) for _ in range(3))
+        q = np.empty((t.size, n))
+        qdot = np.empty((t.size, n)) if derivatives >= 1 else None
+        qddot = np.empty((t.size, n)) if derivatives >= 2 else None
         forced = t <= self.duration
         c0, s0 = np.cos(w * self.duration), np.sin(w * self.duration)
         for mask, tau, a, base, v, force in (
@@ -139,16 +170,17 @@ class ImpulseSolution:
             if not mask.any():
                 continue
             if trig is None:
-                wt = np.outer(tau[mask], w)
-                c, s = np.cos(wt), np.sin(wt)
+                c, s = cos_sin(tau[mask], w)
             elif mask is forced:
                 c, s = trig[0][mask], trig[1][mask]
             else:  # cos(w (t - t0)), sin(w (t - t0)) by angle addition
                 C, S = trig[0][mask], trig[1][mask]
                 c, s = C * c0 + S * s0, S * c0 - C * s0
             q[mask] = base + a * c + (v / w) * s
-            qdot[mask] = v * c - (a * w) * s
-            qddot[mask] = force - w**2 * q[mask]
+            if qdot is not None:
+                qdot[mask] = v * c - (a * w) * s
+            if qddot is not None:
+                qddot[mask] = force - w**2 * q[mask]
         return ModalHistory(t, q, qdot, qddot)
 
     def coefficients(self, times) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -166,6 +198,17 @@ class ImpulseSolution:
         S = self.modes.system.basis.values(x, y) @ self.modes.vectors[:, k]  # (npts, n_active)
         h = self.modal(times, k)
         return Response(h.times, x, y, h.q @ S.T, h.qdot @ S.T, h.qddot @ S.T)
+
+    def displacement(self, x, y, times) -> np.ndarray:
+        """w [m] only, shape (nt, npts), at the point pairs (x, y) [m] and ``times`` [s].
+
+        The cheapest evaluation: modal displacements, then one matrix product with the
+        mode shapes at the points.
+        """
+        x, y = np.broadcast_arrays(np.atleast_1d(np.asarray(x, float)), np.asarray(y, float))
+        k = self.active
+        S = self.modes.system.basis.values(x.ravel(), y.ravel()) @ self.modes.vectors[:, k]
+        return self.modal(times, k, derivatives=0).q @ S.T
 
     def energy(self, times) -> np.ndarray:
         """Kinetic plus strain energy 1/2 d'^T M d' + 1/2 d^T K d [J], shape (nt,)."""

@@ -86,22 +86,49 @@ def _render(job: tuple[str, object]) -> bytes:
         plt.close(ax.figure)
 
 
-def _render_all(jobs: list[tuple[str, object]], workers: int) -> list[bytes]:
-    """Render the figures, in ``workers`` forked processes where the platform allows."""
-    import multiprocessing
-
+def _warm_up() -> None:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot  # imported once, before forking
+    import matplotlib.pyplot
 
-    if workers > 1 and "fork" in multiprocessing.get_all_start_methods():
-        from concurrent.futures import ProcessPoolExecutor
 
-        ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            return list(pool.map(_render, jobs, chunksize=max(1, len(jobs) // workers)))
-    return [_render(job) for job in jobs]
+class _Renderer:
+    """Renders figures while the caller goes on computing.
+
+    With ``workers >= 1`` and a platform that can fork, figures go to that many forked
+    processes as soon as their data exist (they import matplotlib while the first stages
+    run), so rendering overlaps the computation; with ``workers = 0`` they are rendered in
+    this process at the end.
+    """
+
+    def __init__(self, workers: int) -> None:
+        import multiprocessing
+
+        self.jobs: list[tuple[str, str, object]] = []
+        self.futures: list = []
+        self.pool = None
+        if workers >= 1 and "fork" in multiprocessing.get_all_start_methods():
+            from concurrent.futures import ProcessPoolExecutor
+
+            ctx = multiprocessing.get_context("fork")
+            self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+            self.futures = [self.pool.submit(_warm_up) for _ in range(workers)]
+
+    def submit(self, rel: str, modname: str, data: object) -> None:
+        self.jobs.append((rel, modname, data))
+        if self.pool is not None:
+            self.futures.append(self.pool.submit(_render, (modname, data)))
+
+    def results(self) -> dict[str, bytes]:
+        """{relative path: PNG bytes} of every submitted figure."""
+        if self.pool is None:
+            return {rel: _render((mod, data)) for rel, mod, data in self.jobs}
+        try:
+            pngs = [f.result() for f in self.futures][-len(self.jobs) :]
+        finally:
+            self.pool.shutdown()
+        return {rel: png for (rel, _, _), png in zip(self.jobs, pngs, strict=True)}
 
 
 def _md_table(headers, rows) -> str:
@@ -198,19 +225,19 @@ def reproduce(
     t0_fractions : array_like, optional
         t0 / T values of the t0 study (default 0 to 3 by 0.025).
     workers : int, optional
-        Processes that render the figures (default: 2 where the machine has 2 cores
-        or more and can fork, else 1).
+        Processes that render the figures while this one computes (default: one less
+        than the number of cores, at least 0; 0 renders here, at the end).
     """
     import importlib
     import os
 
     cfg = Config() if config is None else config
     say = progress or (lambda msg: print(msg, file=sys.stderr))
-    workers = min(2, os.cpu_count() or 1) if workers is None else max(1, int(workers))
+    workers = max(0, (os.cpu_count() or 1) - 1) if workers is None else max(0, int(workers))
     out = Path(out_dir)
     files: list[Path] = []
     seconds: dict[str, float] = {}
-    jobs: list[tuple[str, str, object]] = []  # (file, module, data) to render
+    renderer = _Renderer(workers)
 
     def write(rel: str, data) -> None:
         files.append(write_atomic(out / rel, data))
@@ -227,7 +254,8 @@ def reproduce(
     t1, t2 = table1.compute(cfg), table2.compute(cfg)
     write("tables/table1.csv", t1.to_csv())
     write("tables/table2.csv", t2.to_csv())
-    jobs += [("figures/table1.png", "table1", t1), ("figures/table2.png", "table2", t2)]
+    renderer.submit("figures/table1.png", "table1", t1)
+    renderer.submit("figures/table2.png", "table2", t2)
     done("tables")
 
     stage("u0 study")
@@ -238,7 +266,7 @@ def reproduce(
         for r in fit.rows
     ]
     write("tables/u0_fit.csv", "\n".join(lines) + "\n")
-    jobs.append(("figures/u0_fit.png", "u0_fit", fit))
+    renderer.submit("figures/u0_fit.png", "u0_fit", fit)
     gravity = _gravity_evidence(cfg)
     done("u0 study")
 
@@ -252,19 +280,18 @@ def reproduce(
         )
     ]
     write("tables/t0_study.csv", "\n".join(rows) + "\n")
-    jobs.append(("figures/t0_study.png", "t0_study", study))
+    renderer.submit("figures/t0_study.png", "t0_study", study)
     done("t0 study")
 
     stage("figures 7-15")
     for modname in FIGURES.values():
         data = importlib.import_module(f"{__package__}.{modname}").compute(cfg)
         write(f"data/{modname}.csv", data.to_csv())
-        jobs.append((f"figures/{modname}.png", modname, data))
+        renderer.submit(f"figures/{modname}.png", modname, data)
     done("figures 7-15")
 
     stage("rendering")
-    pngs = _render_all([(mod, data) for _, mod, data in jobs], workers)
-    images = {rel: png for (rel, _, _), png in zip(jobs, pngs, strict=True)}
+    images = renderer.results()
     for rel, png in images.items():
         write(rel, png)
     done("rendering")
