@@ -6,16 +6,12 @@ Curves: p0 = 1, 5, 10 Pa at v_l = 0.02 1/s. See :mod:`dragonwing.paper._figures`
 from __future__ import annotations
 
 from ..params import Config
-from ._figures import Case, FigureData, plot_curves, tip_history
+from ._figures import FigureData, plot_curves, tip_history
+from .fig07 import cases  # the same curves as Fig. 7
 
 __all__ = ["cases", "compute", "plot"]
 
 TITLE = "Tip deflection, v_l = 0.02"
-
-
-def cases(base: Config) -> tuple[Case, ...]:
-    """The curves of Fig. 8."""
-    return tuple(Case(f"p0 = {p0:g} Pa", p0, 0.02) for p0 in (1.0, 5.0, 10.0))
 
 
 def compute(base: Config | None = None) -> FigureData:

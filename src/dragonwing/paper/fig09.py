@@ -6,16 +6,12 @@ Curves: p0 = 1, 5, 10 Pa at v_l = 0.02 1/s. See :mod:`dragonwing.paper._figures`
 from __future__ import annotations
 
 from ..params import Config
-from ._figures import Case, FigureData, lift_history, plot_curves
+from ._figures import FigureData, lift_history, plot_curves
+from .fig07 import cases  # the same curves as Fig. 7
 
 __all__ = ["cases", "compute", "plot"]
 
 TITLE = "Lift, v_l = 0.02"
-
-
-def cases(base: Config) -> tuple[Case, ...]:
-    """The curves of Fig. 9."""
-    return tuple(Case(f"p0 = {p0:g} Pa", p0, 0.02) for p0 in (1.0, 5.0, 10.0))
 
 
 def compute(base: Config | None = None) -> FigureData:

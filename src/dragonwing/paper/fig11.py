@@ -6,16 +6,12 @@ Curves: v_l = 0.02, 0.1, 0.2 1/s at p0 = 5 Pa. See :mod:`dragonwing.paper._figur
 from __future__ import annotations
 
 from ..params import Config
-from ._figures import Case, FigureData, plot_curves, tip_history
+from ._figures import FigureData, plot_curves, tip_history
+from .fig10 import cases  # the same curves as Fig. 10
 
 __all__ = ["cases", "compute", "plot"]
 
 TITLE = "Tip deflection, p0 = 5"
-
-
-def cases(base: Config) -> tuple[Case, ...]:
-    """The curves of Fig. 11."""
-    return tuple(Case(f"v_l = {vl:g} 1/s", 5.0, vl) for vl in (0.02, 0.1, 0.2))
 
 
 def compute(base: Config | None = None) -> FigureData:

@@ -7,22 +7,12 @@ v_l = 0.02 1/s. See :mod:`dragonwing.paper._figures`.
 from __future__ import annotations
 
 from ..params import Config
-from ._figures import Case, FigureData, period, plot_curves, tip_history
+from ._figures import FigureData, plot_curves, tip_history
+from .fig13 import cases  # the same curves as Fig. 13
 
 __all__ = ["cases", "compute", "plot"]
 
 TITLE = "Tip deflection, several t0"
-
-#: Pulse durations as fractions of the first natural period T (the paper: t0 <= 0.3159 T).
-DURATION_FRACTIONS = (0.1, 0.2, 0.3159)
-
-
-def cases(base: Config) -> tuple[Case, ...]:
-    """The curves of Fig. 14."""
-    T = period(base)
-    return tuple(
-        Case(f"t0 = {f:g} T = {f * T:.3g} s", 5.0, 0.02, f * T) for f in DURATION_FRACTIONS
-    )
 
 
 def compute(base: Config | None = None) -> FigureData:
