@@ -136,9 +136,8 @@ def plot_curves(data: FigureData, ax=None):
 
     if ax is None:
         fig, ax = plt.subplots(figsize=(5.0, 3.6))
-        fig.subplots_adjust(
-            left=0.15, right=0.97, bottom=0.13, top=0.91
-        )  # fixed margins: no layout pass
+        # fixed margins: no layout pass
+        fig.subplots_adjust(left=0.15, right=0.97, bottom=0.13, top=0.88)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     groups: dict[str, str] = {}
     for c in data.curves:
@@ -150,5 +149,5 @@ def plot_curves(data: FigureData, ax=None):
     ax.set_title(f"Fig. {data.number}: {data.title}", fontsize=9)
     ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 3))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
     return ax

@@ -75,9 +75,8 @@ def plot_table(data: TableData, ax=None, vary: str = "pressure"):
 
     if ax is None:
         fig, ax = plt.subplots(figsize=(4.5, 3.2))
-        fig.subplots_adjust(
-            left=0.14, right=0.97, bottom=0.12, top=0.9
-        )  # fixed margins: no layout pass
+        # fixed margins: no layout pass
+        fig.subplots_adjust(left=0.14, right=0.97, bottom=0.12, top=0.9)
     pos = np.arange(len(data.rows))
     labels = [
         f"p0={r.pressure:g} Pa" if vary == "pressure" else f"v_l={r.velocity_gradient:g} 1/s"

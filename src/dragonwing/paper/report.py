@@ -444,15 +444,29 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
         f"{s['xi_first_peaks_at_t0_over_T']:.3f} T, and do **not** stay there: they fall again "
         "as t0 approaches T, and recur with period T in t0, because the free vibration after "
         "the pulse is largest when the load is released near the maximum deflection.",
+        "- By reading of Eq. (30), xi first peaks at t0 / T = "
+        + ", ".join(f"{v:.3f} (`{k}`)" for k, v in s["xi_first_peaks_by_reading"].items())
+        + ". It reaches a plateau for longer pulses only in "
+        + (
+            ", ".join(
+                f"`{k}` (from t0 = {v:.3f} T)"
+                for k, v in s["xi_saturates_by_reading"].items()
+                if v is not None
+            )
+            or "no reading"
+        )
+        + "; in the others it oscillates with period T in t0.",
         f"- The circulatory lift (proportional to int dw/dt dx) first peaks at t = "
         f"{s['velocity_peak_over_T']:.3f} T under a long pulse; the model's lift period is T.",
         "",
-        "Verdict: the model supports the claim only in the weak sense that pulses shorter than "
-        "about half a period give less deflection and lift; the saturation point is near "
-        "t0 = T/2, not 0.3159 T, and the lift is periodic, not monotone, in t0. The paper's "
-        "numbers are consistent with T0/2 read as the time of the first lift peak (T0 the "
-        "period of L(t)) only if its T0 differs from T, which the linear model cannot produce "
-        "(L(t) oscillates at the plate frequencies).",
+        'Verdict: in the model a threshold t0 beyond which the peak is "obtained" exists only '
+        "for quantities built from the maximum displacement (the maximum tip deflection, and xi "
+        "in the `displacement` reading, which cannot reproduce Tables 1-2); it lies at "
+        f"{s['displacement_saturates_at_t0_over_T']:.3f}-{s['phase_one_peak_over_T']:.3f} T, "
+        f"not {T0_CLAIM_RATIO} T. The lift L(t) and xi in every velocity reading first peak "
+        "near t0 = T/2 and then oscillate with period T in t0. In a linear model L(t) "
+        "oscillates at the plate's own frequencies, so a lift period T0 = 0.632 T, as the "
+        "paper's numbers imply, has no counterpart here.",
         "",
         "![t0 study](figures/t0_study.png)",
         "",

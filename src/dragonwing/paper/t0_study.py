@@ -19,12 +19,12 @@ T0 = 2 x 0.001273 s = 2.546 ms.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..assembly import gauss_rule
-from ..lift import SpanHistory, lift_ratio, span_shape, static_line, time_resolved_lift
+from ..lift import MAXIMA, SpanHistory, lift_ratio, span_shape, static_line, time_resolved_lift
 from ..model import build_modes, initial_vectors, load_vector
 from ..params import Config
 from ..transient import solve_impulse
@@ -57,6 +57,8 @@ class T0Study:
         circulatory lift of Eq. 26 peaks there).
     maxima : str
         Reading of Eq. (30) used for ``xi``.
+    xi_by_reading : dict of str to ndarray, shape (n,)
+        xi in every reading of :data:`dragonwing.lift.MAXIMA` (same u0).
     """
 
     period: float
@@ -67,6 +69,7 @@ class T0Study:
     time_of_phase_one_peak: float
     time_of_velocity_peak: float
     maxima: str
+    xi_by_reading: dict = field(default_factory=dict, compare=False)
 
     @property
     def paper_period(self) -> float:
@@ -108,7 +111,22 @@ class T0Study:
             "lift_first_peaks_at_t0_over_T": first_peak(self.max_lift),
             "xi_first_peaks_at_t0_over_T": first_peak(self.xi),
             "claim_t0_over_model_T": T0_CLAIM_S / self.period,
+            "xi_first_peaks_by_reading": {
+                name: first_peak(values) for name, values in self.xi_by_reading.items()
+            },
+            # t0 / T beyond which xi stays within 1 % of its long-pulse value and of its
+            # maximum (None: it keeps oscillating with t0)
+            "xi_saturates_by_reading": {
+                name: _plateau(self, values) for name, values in self.xi_by_reading.items()
+            },
         }
+
+
+def _plateau(study: T0Study, values: np.ndarray) -> float | None:
+    frac = study.saturation_fraction(values)
+    if frac >= study.fractions[-1] - 1.0 or values[-1] < 0.99 * values.max():
+        return None
+    return frac
 
 
 def compute(
@@ -142,6 +160,7 @@ def compute(
     tip = span_shape(system, np.array([p.length]), "midchord") @ modes.vectors[:, k]
     ws_int = float(static_line(base, x, opts.chord, opts.static_method) @ wq)
     out_w, out_l, out_xi = [], [], []
+    by_reading: dict[str, list[float]] = {name: [] for name in MAXIMA}
     # one time grid for the whole sweep (each t0 uses a prefix of it), so that
     # cos(omega t) and sin(omega t) are evaluated once
     dt = T / samples_per_period
@@ -159,7 +178,9 @@ def compute(
                                                          strict=True))  # fmt: skip
         w, v, a = q @ S.T, qd @ S.T, qdd @ S.T
         hist = SpanHistory.from_samples(w, v, wq, ws_int)
-        out_xi.append(lift_ratio(hist, air.inflow_speed, p.width, opts.maxima)[0])
+        for name, values in by_reading.items():
+            values.append(lift_ratio(hist, air.inflow_speed, p.width, name)[0])
+        out_xi.append(by_reading[opts.maxima][-1])
         lift = time_resolved_lift(hist.span_v, a @ wq, air.inflow_speed, air.density, p.width)
         out_l.append(lift.max())
         out_w.append(float((q @ tip.T).max()))
@@ -178,6 +199,7 @@ def compute(
         float(t[int(np.argmax(w_long))]),
         float(t[first][int(np.argmax(v_long[first]))]),
         opts.maxima,
+        {name: np.array(values) for name, values in by_reading.items()},
     )
 
 
@@ -190,9 +212,8 @@ def plot(study: T0Study, ax=None):
 
     if ax is None:
         fig, ax = plt.subplots(figsize=(5.5, 3.6))
-        fig.subplots_adjust(
-            left=0.12, right=0.97, bottom=0.13, top=0.91
-        )  # fixed margins: no layout pass
+        # fixed margins: no layout pass
+        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.13, top=0.91)
     fr = study.fractions
     ax.plot(
         fr, study.max_tip_deflection / study.max_tip_deflection.max(), label="max tip w / its max"

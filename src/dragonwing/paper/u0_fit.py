@@ -153,9 +153,8 @@ def plot(fit: U0Fit, ax=None):
 
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.0, 4.0))
-        fig.subplots_adjust(
-            left=0.1, right=0.97, bottom=0.14, top=0.92
-        )  # fixed margins: no layout pass
+        # fixed margins: no layout pass
+        fig.subplots_adjust(left=0.1, right=0.97, bottom=0.14, top=0.92)
     labels = [f"p0={p0:g}\nv_l={vl:g}" for (p0, vl) in PAPER_CELLS]
     xpos = np.arange(len(labels))
     ax.plot(xpos, list(PAPER_CELLS.values()), "ks", ms=8, label="paper", zorder=5)
