@@ -38,20 +38,44 @@ def test_registry_matches_parameter_choices():
 
 def test_rigid_heave_closed_form():
     """A rigid strip of span l heaving with v(t) = V sin(Omega t): L = pi rho0 b u0 l V sin +
-    (pi/4) rho0 b^2 l V Omega cos (Eq. 31 with w independent of x)."""
+    (pi/4) rho0 b^2 l V Omega cos (Eq. 31 with w independent of x). The span integrals are
+    formed here by trapezoidal quadrature of the heave field on a grid."""
     l, V, Om = 0.03, 0.2, 2 * np.pi * 50
     t = np.linspace(0, 0.04, 401)
-    span_v = l * V * np.sin(Om * t)
-    span_a = l * V * Om * np.cos(Om * t)
-    expected = np.pi * RHO0 * B * U0 * l * V * np.sin(
-        Om * t
-    ) + np.pi / 4 * RHO0 * B**2 * l * V * Om * np.cos(Om * t)
-    np.testing.assert_allclose(
-        time_resolved_lift(span_v, span_a, U0, RHO0, B),
-        expected,
-        rtol=0,
-        atol=1e-12 * abs(expected).max(),
-    )
+    x = np.linspace(0, l, 201)
+    v = V * np.sin(Om * t)[:, None] * np.ones_like(x)
+    a = V * Om * np.cos(Om * t)[:, None] * np.ones_like(x)
+    L = time_resolved_lift(np.trapezoid(v, x, axis=1), np.trapezoid(a, x, axis=1), U0, RHO0, B)
+    expected = np.pi * RHO0 * B * U0 * l * V * np.sin(Om * t)
+    expected += np.pi / 4 * RHO0 * B**2 * l * V * Om * np.cos(Om * t)
+    np.testing.assert_allclose(L, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+
+
+def test_time_resolved_lift_of_the_plate_by_independent_quadrature():
+    """compute_lift's L(t) (Gauss nodes, modal shapes) against Eq. (31) formed independently:
+    dw/dt and d^2w/dt^2 from ImpulseSolution.response on a uniform span grid, integrated by
+    Simpson's rule."""
+    from scipy.integrate import simpson
+
+    from dragonwing.model import impulse_solution
+
+    cfg = small(load=Load(pressure=5.0, duration=0.0031))
+    r = compute_lift(cfg)
+    x = np.linspace(0, cfg.plate.length, 401)
+    resp = impulse_solution(cfg).response(x, cfg.plate.width / 2, r.times)
+    span_v = simpson(resp.velocity, x=x, axis=1)
+    span_a = simpson(resp.acceleration, x=x, axis=1)
+    expected = np.pi * RHO0 * B * U0 * span_v + np.pi / 4 * RHO0 * B**2 * span_a
+    assert np.abs(r.lift - expected).max() <= 1e-8 * np.abs(expected).max()
+
+
+def test_zero_length_pulse_and_no_initial_velocity_give_no_lift():
+    """t0 = 0 and v_l = 0: the plate never moves, so L(t) = 0 at every sample, t = 0 included
+    (the load is never applied)."""
+    r = compute_lift(small(load=Load(pressure=5.0, duration=0.0), initial=InitialConditions(
+        velocity_gradient=0.0)))  # fmt: skip
+    assert np.all(r.lift == 0.0) and np.all(r.displacement == 0.0)
+    assert r.xi == 0.0
 
 
 def test_units_and_scaling():
@@ -74,8 +98,8 @@ def test_eq25_equals_eq26_exactly(v, u0):
 
 
 def test_xi_is_one_when_dynamic_equals_static():
-    """A 'response' that sits at the static deflection with zero velocity gives xi = 1 for every
-    reading except when the rate term is nonzero."""
+    """A 'response' that sits at the static deflection with zero velocity gives xi = 1 in every
+    reading (the rate term of Eq. 30 is then zero)."""
     x_w = np.full(5, 0.2)
     ws = np.linspace(1, 2, 5) * 1e-6
     w = np.tile(ws, (30, 1))

@@ -135,3 +135,31 @@ def test_markdown_to_html_subset():
 
 def test_distinct_cells():
     assert len(PAPER_CELLS) == 5
+
+
+def test_report_text_follows_the_run(tmp_path, capsys):
+    """A non-default run: the report states this run's settings and does not claim that a
+    reading other than the best is the best fit, nor a step load for a short pulse."""
+    out = tmp_path / "r"
+    argv = ["reproduce", "--nx", "5", "--ny", "3", "--t0", "0.001", "--maxima", "pointwise",
+            "--samples", "401", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    capsys.readouterr()
+    md = (out / "report.md").read_text()
+    assert "this run `pointwise` (the best fit is `integral`" in md
+    assert "released inside the 0-0.01 s window" in md and "step load)" not in md.split("##")[0]
+    assert "this run 5 x 3 beam terms" in md
+    assert "the fitted u0 of this reading is" in md
+    sens = (out / "tables" / "u0_sensitivity.csv").read_text().splitlines()
+    assert sens[0] == "variant,u0_m_s,rms_rel_error,max_rel_error" and len(sens) == 6
+
+
+def test_t0_study_claims_hold():
+    """The t0-study statements of the report: the maximum deflection saturates near T/2 and the
+    velocity readings of xi do not plateau, the displacement reading does."""
+    s = t0_study.compute(low(), samples_per_period=100).summary()
+    assert 0.4 <= s["displacement_saturates_at_t0_over_T"] <= 0.5
+    assert 0.45 <= s["xi_first_peaks_at_t0_over_T"] <= 0.55
+    plateaus = s["xi_saturates_by_reading"]
+    assert plateaus["displacement"] is not None
+    assert all(plateaus[k] is None for k in ("pointwise", "integral", "combined"))

@@ -192,3 +192,65 @@ def test_cli_subprocess_exit_code():
     )
     assert res.returncode == 2
     assert res.stderr.strip().count("\n") == 0 and "discretisation.ny" in res.stderr
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["modes", "--count", "0"], "--count"),
+        (["modes", "--count", "-1"], "--count"),
+        (["modes", "--nx", "60", "--ny", "60"], "discretisation.nx * ny"),
+        (["lift", "--u0", "1e-320"], "air.inflow_speed"),
+        (["lift", "--u0", "nan"], "air.inflow_speed"),
+        (["lift", "--dt", "1e-320"], "air.averaging_time"),
+        (["lift", "--p0", "-5"], "load.pressure"),
+        (["lift", "--p0", "0"], "load.pressure"),
+        (["lift", "--samples", "2"], "time.samples"),
+        (["impulse", "--t-end", "1e12", "--samples", "3"], "time.samples"),
+        (["lift", "--maxima", "peak"], "lift.maxima"),
+        (["lift", "--chord", "edge"], "lift.chord"),
+        (["lift", "--static-baseline", "fem"], "lift.static_method"),
+        (["lift", "--terms", "0"], "static.series_terms"),
+        (["convergence", "--nx", "4"], "--nx"),
+        (["reproduce", "--p0", "3"], "--p0"),
+        (["reproduce", "--vl", "0.1"], "--vl"),
+        (["reproduce", "--maxima", "peak"], "lift.maxima"),
+        (["static", "--method", "chang", "--terms", "401"], "static.series_terms"),
+        (["impulse", "--weight", "maybe"], "--weight"),
+    ],
+)
+def test_cli_more_bad_input(capsys, argv, needle):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert needle in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_cli_unwritable_outputs(tmp_path, capsys):
+    code, _, err = run(capsys, "convergence", "--plot", str(tmp_path))
+    assert code == 2 and str(tmp_path) in err and err.count("\n") == 1
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code, _, err = run(capsys, "reproduce", "--out", str(blocker))
+    assert code == 2 and "--out" in err and err.count("\n") == 1
+    assert blocker.read_text() == "x"
+
+
+def test_cli_config_file_errors(tmp_path, capsys):
+    binary = tmp_path / "bin.toml"
+    binary.write_bytes(b"\xff\xfe\x00[plate]")
+    code, _, err = run(capsys, "modes", "--config", str(binary))
+    assert code == 2 and "UTF-8" in err and err.count("\n") == 1
+    unknown = tmp_path / "unknown.toml"
+    unknown.write_text("[plate]\nlenght = 0.03\n")
+    code, _, err = run(capsys, "lift", "--config", str(unknown))
+    assert code == 2 and "plate key" in err
+    code, _, err = run(capsys, "modes", "--config", str(tmp_path))
+    assert code == 2 and "--config" in err
+    empty = tmp_path / "empty.toml"
+    empty.write_text("")
+    assert run(capsys, "modes", "--config", str(empty), "--count", "1")[0] == 0
+
+
+def test_plate_magnitudes_that_overflow_are_refused():
+    with pytest.raises(ParameterError, match="plate"):
+        Plate(youngs_modulus=1e308, thickness=10.0)

@@ -31,15 +31,17 @@ def test_support_function_is_the_brute_force_maximum(points, r, collinear):
         b = 0.5 * a - 1.0
     r = np.array(r)
     expected = np.max(a[:, None] + np.outer(b, r), axis=0)
-    np.testing.assert_allclose(support_function(a, b, r), expected, rtol=1e-9, atol=1e-9)
+    for limit in (0, 10**9):  # the hull and the direct maximum
+        got = support_function(a, b, r, brute_force_limit=limit)
+        np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9)
 
 
 @pytest.mark.parametrize("maxima", ["integral", "combined"])
 def test_sweep_equals_compute_lift(maxima):
     cfg = replace(SMALL, lift=Lift(maxima=maxima))
-    p0, vl, t0 = [1.0, -3.0, 10.0], [0.0, 0.02, 0.2], [0.0, 0.0013, 0.004, 0.02]
+    p0, vl, t0 = [1.0, 3.0, 10.0], [-0.1, 0.0, 0.02, 0.2], [0.0, 0.0013, 0.004, 0.02]
     res = lift_ratio_sweep(cfg, p0, vl, t0)
-    assert res.xi.shape == (4, 3, 3)
+    assert res.xi.shape == (4, 3, 4)
     for i, d in enumerate(t0):
         for j, p in enumerate(p0):
             for k, v in enumerate(vl):
@@ -58,6 +60,8 @@ def test_sweep_rejects_what_is_not_linear():
         lift_ratio_sweep(replace(SMALL, lift=Lift(maxima="pointwise")), [1], [0], [0])
     with pytest.raises(ParameterError, match="pressures"):
         lift_ratio_sweep(SMALL, [0.0], [0], [0])
+    with pytest.raises(ParameterError, match="pressures"):
+        lift_ratio_sweep(SMALL, [-1.0], [0], [0])
     with pytest.raises(ParameterError, match="durations"):
         lift_ratio_sweep(SMALL, [1.0], [0], [-1.0])
     with pytest.raises(ParameterError, match="velocity_gradients"):

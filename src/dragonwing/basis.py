@@ -39,7 +39,7 @@ solved ones (``roots="exact"``).
 
 With exact roots each family is orthonormal, ``(1/l) int X_m X_p dx = delta_mp``;
 with the paper's roots it is not quite (the 5-6 digit constants and the
-asymptotic ``(2m - 1) pi / 2`` differ from the true roots by up to 1e-5).
+asymptotic ``(2m - 1) pi / 2`` differ from the true roots by up to 3.4e-5, at m = 4).
 """
 
 from __future__ import annotations

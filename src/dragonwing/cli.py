@@ -133,7 +133,11 @@ def cmd_modes(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
     from .model import build_modes
 
     modes = build_modes(cfg.plate, cfg.discretisation)
-    n = min(args.count, modes.angular_frequencies.size)
+    if not 1 <= args.count <= modes.angular_frequencies.size:
+        raise ParameterError(
+            "--count", args.count, f"an integer from 1 to {modes.angular_frequencies.size}"
+        )
+    n = args.count
     data = {
         "frequencies_hz": modes.frequencies_hz[:n],
         "lambda": modes.lambdas[:n],
@@ -192,8 +196,9 @@ def cmd_static(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
 
 
 def cmd_impulse(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
-    from .model import build_modes, impulse_solution, static_solution
+    from .model import build_modes, check_sampling, impulse_solution, static_solution
 
+    check_sampling(cfg)
     sol = impulse_solution(cfg)
     p = cfg.plate
     t = np.linspace(0.0, cfg.time.end, cfg.time.samples)
@@ -342,23 +347,44 @@ COMMANDS: dict[str, tuple[Callable[[Config, argparse.Namespace], tuple[dict, str
 }
 
 
-def _add_common(p: argparse.ArgumentParser) -> None:
-    g = p.add_argument_group("configuration")
-    g.add_argument("--config", metavar="FILE", help="TOML configuration file")
-    g.add_argument("--json", action="store_true", help="print one JSON object")
-    g.add_argument("--nx", type=int, help="N_l, terms along the span")
-    g.add_argument("--ny", type=int, help="N_b, terms along the chord")
-    g.add_argument("--basis", help="trial functions: beam, legendre")
-    g.add_argument("--form", help="stiffness form: ritz, galerkin")
-    g.add_argument("--roots", help="beam roots: exact, paper")
-    g.add_argument("--projection", help="initial-condition projection: mass, diagonal")
-    g.add_argument("--p0", type=float, help="load amplitude p0 [Pa]")
-    g.add_argument("--t0", type=float, help="pulse duration t0 [s]")
-    g.add_argument("--weight", type=_bool, metavar="BOOL", help="add rho h g to the load")
-    g.add_argument("--vl", type=float, help="initial velocity gradient v_l [1/s]")
-    g.add_argument("--wl", type=float, help="initial displacement amplitude w_l [1/m^2]")
-    g.add_argument("--t-end", dest="t_end", type=float, help="end of the observed window [s]")
-    g.add_argument("--samples", type=int, help="number of sample times in the window")
+#: Flags of each group; a subcommand takes only the groups it uses.
+_DISCRETISATION = ("nx", "ny", "basis", "form", "roots", "projection")
+_LOAD = ("p0", "t0", "weight", "vl", "wl")
+_WINDOW = ("t_end", "samples")
+_FLAGS: dict[str, tuple[str, type | None, str]] = {
+    "nx": ("--nx", int, "N_l, terms along the span"),
+    "ny": ("--ny", int, "N_b, terms along the chord"),
+    "basis": ("--basis", None, "trial functions: beam, legendre"),
+    "form": ("--form", None, "stiffness form: ritz, galerkin"),
+    "roots": ("--roots", None, "beam roots: exact, paper"),
+    "projection": ("--projection", None, "initial-condition projection: mass, diagonal"),
+    "p0": ("--p0", float, "load amplitude p0 [Pa]"),
+    "t0": ("--t0", float, "pulse duration t0 [s]"),
+    "weight": ("--weight", _bool, "add rho h g to the load (true/false)"),
+    "vl": ("--vl", float, "initial velocity gradient v_l [1/s]"),
+    "wl": ("--wl", float, "initial displacement amplitude w_l [1/m^3]"),
+    "t_end": ("--t-end", float, "end of the observed window [s]"),
+    "samples": ("--samples", int, "number of sample times in the window"),
+    "u0": ("--u0", float, "incoming-flow speed u0 [m/s]"),
+    "dt": ("--dt", float, "Delta t of Eqs. 28-29 [s]"),
+    "chord": ("--chord", None, "chord reading: midchord, chord_average"),
+    "maxima": ("--maxima", None, "maxima of Eq. 30: " + ", ".join(MAXIMA)),
+    "static_baseline": ("--static-baseline", None, "static baseline of xi: ritz, chang"),
+    "method": ("--method", None, "static method: ritz, chang"),
+    "terms": ("--terms", int, "terms of each Chang series"),
+}
+_LIFT = ("u0", "dt", "chord", "maxima", "static_baseline", "terms")
+#: subcommand -> the flags it takes (beyond --config and --json)
+_COMMAND_FLAGS: dict[str, tuple[str, ...]] = {
+    "config": tuple(_FLAGS),
+    "modes": _DISCRETISATION,
+    "static": (*_DISCRETISATION, "p0", "weight", "method", "terms"),
+    "impulse": _DISCRETISATION + _LOAD + _WINDOW,
+    "lift": _DISCRETISATION + _LOAD + _WINDOW + _LIFT,
+    "convergence": (),  # the plate comes from --config; the bases and term counts are fixed
+    # the paper's cases fix p0 and v_l
+    "reproduce": (*_DISCRETISATION, "t0", "weight", "wl", *_WINDOW, *_LIFT),
+}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -367,19 +393,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, (_, help_) in COMMANDS.items():
         p = sub.add_parser(name, help=help_, description=help_)
-        _add_common(p)
+        g = p.add_argument_group("configuration")
+        g.add_argument("--config", metavar="FILE", help="TOML configuration file")
+        g.add_argument("--json", action="store_true", help="print one JSON object")
+        for dest in _COMMAND_FLAGS[name]:
+            flag, kind, text = _FLAGS[dest]
+            kw = {"type": kind} if kind is not None else {}
+            g.add_argument(flag, dest=dest, help=text, **kw)
         if name == "modes":
             p.add_argument("--count", type=int, default=6, help="number of modes to print")
-        if name == "static":
-            p.add_argument("--method", help="static method: ritz, chang")
-            p.add_argument("--terms", type=int, help="terms of each Chang series")
-        if name in ("lift", "reproduce"):
-            p.add_argument("--u0", type=float, help="incoming-flow speed u0 [m/s]")
-            p.add_argument("--dt", type=float, help="Delta t of Eqs. 28-29 [s]")
-            p.add_argument("--chord", help="chord reading: midchord, chord_average")
-            p.add_argument("--maxima", help="maxima of Eq. 30: " + ", ".join(MAXIMA))
-            p.add_argument("--static-baseline", dest="static_baseline", help="ritz, chang")
-            p.add_argument("--terms", type=int, help="terms of each Chang series")
         if name == "convergence":
             p.add_argument("--plot", metavar="FILE", help="write the convergence figure (PNG)")
             p.add_argument("--fem", action="store_true", help="errors against scikit-fem Argyris")
@@ -400,6 +422,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         data, text = func(cfg, args)
     except ParameterError as exc:
         print(f"dragonwing: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an output path that cannot be written
+        where = exc.filename if exc.filename is not None else ""
+        print(f"dragonwing: error: cannot write {where}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     if args.json:
         print(json.dumps(_jsonable(data), indent=2, allow_nan=False))

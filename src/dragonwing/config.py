@@ -40,6 +40,8 @@ def load(path: str | os.PathLike, base: Config | None = None) -> Config:
         raise ParameterError(
             "--config", str(path), f"a readable TOML file ({exc.strerror})"
         ) from None
+    except UnicodeDecodeError:
+        raise ParameterError("--config", str(path), "a UTF-8 encoded TOML file") from None
     return loads(text, base)
 
 
@@ -75,9 +77,14 @@ def dumps(config: Config, header: str | None = None) -> str:
 def write_atomic(path: str | os.PathLike, data: str | bytes) -> Path:
     """Write ``data`` to ``path`` whole or not at all (temporary file, then rename)."""
     path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(21, "Is a directory", str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
     try:
         with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8"})) as fh:
             fh.write(data)

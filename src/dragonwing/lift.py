@@ -315,6 +315,13 @@ def compute_lift(config: Config, solution: ImpulseSolution | None = None) -> Lif
     solution : ImpulseSolution, optional
         A precomputed response to ``config`` (recomputed when omitted).
     """
+    if config.load.pressure <= 0:
+        raise ParameterError(
+            "load.pressure", config.load.pressure, "> 0 for the lift (L_s is the divisor of xi)"
+        )
+    from .model import check_sampling
+
+    check_sampling(config)
     if solution is None:
         return _cached_lift(config)
     return _compute_lift(config, solution)

@@ -10,6 +10,8 @@ Physics (paper §3):
 
       w(x, y, 0) = w_l (x^5 / l - 10 l x^3 + 20 l^2 x^2),   dw/dt(x, y, 0) = v_l x
 
+  (w_l in 1/m^3, v_l in 1/s)
+
   projected on the basis either by the L2 (mass) projection
   ``G d = int w phi`` with the Gram matrix G (``projection="mass"``), or by
   Eqs. (20)-(21) as printed, ``d_j = int w phi_j / int phi_j^2``
@@ -20,12 +22,14 @@ Physics (paper §3):
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
 
 from .assembly import SystemMatrices, assemble, project
 from .basis import make_basis
+from .errors import ParameterError
 from .modes import Modes, solve_modes
 from .params import (
     PROJECTION_CHOICES,
@@ -42,6 +46,7 @@ from .transient import ImpulseSolution, solve_impulse
 __all__ = [
     "build_modes",
     "build_system",
+    "check_sampling",
     "impulse_solution",
     "initial_vectors",
     "load_vector",
@@ -67,6 +72,25 @@ def build_system(plate: Plate, discretisation: Discretisation) -> SystemMatrices
 def build_modes(plate: Plate, discretisation: Discretisation) -> Modes:
     """Modal decomposition for a plate and discretisation (cached)."""
     return solve_modes(build_system(plate, discretisation))
+
+
+#: Fewest samples per first natural period accepted for an observed window.
+SAMPLES_PER_PERIOD = 20
+
+
+def check_sampling(config: Config) -> float:
+    """Refuse a window too coarsely sampled to resolve the first mode; return T [s]."""
+    period = float(build_modes(config.plate, config.discretisation).periods_s[0])
+    end, samples = config.time.end, config.time.samples
+    needed = math.ceil(SAMPLES_PER_PERIOD * end / period) + 1
+    if samples < needed:
+        raise ParameterError(
+            "time.samples",
+            samples,
+            f">= {needed} for time.end = {end:g} s ({SAMPLES_PER_PERIOD} per first natural "
+            f"period T = {period:.4g} s)",
+        )
+    return period
 
 
 def load_vector(system: SystemMatrices, load: Load) -> np.ndarray:

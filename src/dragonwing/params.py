@@ -39,6 +39,10 @@ Check = Callable[[str, Any], Any]
 
 #: Largest number of terms per direction accepted by the discretisation.
 MAX_TERMS = 60
+#: Largest total number of terms N = nx * ny (a dense eigenproblem of this size takes seconds).
+MAX_TOTAL_TERMS = 1600
+#: Largest number of sample times of a window.
+MAX_SAMPLES = 200_001
 
 
 def check_choice(name: str, value: Any, choices: Mapping[str, Any] | tuple[str, ...]) -> str:
@@ -63,6 +67,16 @@ def positive(name: str, value: Any) -> float:
     if value <= 0.0:
         raise ParameterError(name, value, "> 0")
     return value
+
+
+def bounded(lo: float, hi: float, unit: str = "") -> Check:
+    def check(name: str, value: Any) -> float:
+        value = _real(name, value)
+        if not lo <= value <= hi:
+            raise ParameterError(name, value, f"from {lo:g} to {hi:g}{unit}")
+        return value
+
+    return check
 
 
 def nonnegative(name: str, value: Any) -> float:
@@ -160,6 +174,17 @@ class Plate(_Section):
     poisson_ratio: float = _f(0.3, open_interval(-1.0, 0.5), "Poisson's ratio nu [-]")
     density: float = _f(1200.0, positive, "density rho [kg/m^3]")
 
+    def _check_relations(self) -> None:
+        for name, value in (
+            ("flexural rigidity D", self.flexural_rigidity),
+            ("areal density rho h", self.areal_density),
+            ("frequency scale sqrt(D / rho h) / l^2", self.frequency_scale),
+        ):
+            if not (math.isfinite(value) and value > 0):
+                raise ParameterError(
+                    f"plate ({name})", value, "finite and > 0 (check the plate's magnitudes)"
+                )
+
     @property
     def flexural_rigidity(self) -> float:
         """D = E h^3 / (12 (1 - nu^2)) [N m]."""
@@ -210,13 +235,13 @@ class InitialConditions(_Section):
     Attributes
     ----------
     displacement_amplitude : float
-        w_l [1/m^2], so that w is in metres (the paper sets w_l = 0).
+        w_l [1/m^3], so that w is in metres (the paper sets w_l = 0).
     velocity_gradient : float
         v_l [1/s]: the initial velocity is v_l x [m/s].
     """
 
     section = "initial"
-    displacement_amplitude: float = _f(0.0, real, "w_l [1/m^2]")
+    displacement_amplitude: float = _f(0.0, real, "w_l [1/m^3]")
     velocity_gradient: float = _f(0.02, real, "v_l [1/s]")
 
 
@@ -239,8 +264,8 @@ class Air(_Section):
 
     section = "air"
     density: float = _f(1.29, positive, "air density rho0 [kg/m^3]")
-    inflow_speed: float = _f(1.649, positive, "incoming-flow speed u0 [m/s]")
-    averaging_time: float = _f(2e-3, positive, "Delta t of Eqs. 28-29 [s]")
+    inflow_speed: float = _f(1.649, bounded(1e-6, 1e3, " m/s"), "incoming-flow speed u0 [m/s]")
+    averaging_time: float = _f(2e-3, bounded(1e-9, 1e3, " s"), "Delta t of Eqs. 28-29 [s]")
 
 
 BASIS_CHOICES = ("beam", "legendre")
@@ -284,6 +309,12 @@ class Discretisation(_Section):
         "mass", choice(*PROJECTION_CHOICES), "initial-condition projection"
     )
 
+    def _check_relations(self) -> None:
+        if self.nx * self.ny > MAX_TOTAL_TERMS:
+            raise ParameterError(
+                "discretisation.nx * ny", self.nx * self.ny, f"at most {MAX_TOTAL_TERMS}"
+            )
+
 
 @dataclass(frozen=True)
 class TimeWindow(_Section):
@@ -299,7 +330,7 @@ class TimeWindow(_Section):
 
     section = "time"
     end: float = _f(0.01, positive, "end of the observed window [s]")
-    samples: int = _f(4001, integer(2, 2_000_001), "number of sample times")
+    samples: int = _f(4001, integer(2, MAX_SAMPLES), "number of sample times")
 
 
 CHORD_CHOICES = ("midchord", "chord_average")

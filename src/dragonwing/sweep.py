@@ -4,11 +4,11 @@ Without the plate weight and with w_l = 0 the response is linear and homogeneous
 in (p0, v_l): ``w = p0 w_p(t0) + v_l w_v``, with w_p the response to a unit
 pressure pulse of duration t0 and w_v the response to a unit initial velocity
 gradient. Every reading of Eq. (30) that maximises one span integral over time
-then reduces, for p0 != 0, s = sign(p0) and r = v_l / |p0|, to
+then reduces, for p0 > 0 and r = v_l / p0, to
 
-    max_t [p0 A(t) + v_l B(t)] = |p0| max_t [s A(t) + r B(t)] = |p0| h(r),
+    max_t [p0 A(t) + v_l B(t)] = p0 max_t [A(t) + r B(t)] = p0 h(r),
 
-where h is the *support function* of the point set {(B(t), s A(t))}: the upper
+where h is the *support function* of the point set {(B(t), A(t))}: the upper
 envelope of the lines r -> s A(t) + r B(t), which is piecewise linear with
 breakpoints at the upper convex hull of the points. One hull per t0 and per
 quantity answers every (p0, v_l) exactly (to round-off), so a 100 x 100 x 200
@@ -42,19 +42,26 @@ __all__ = ["SweepResult", "lift_ratio_sweep", "support_function"]
 SWEEP_MAXIMA = ("integral", "combined")
 
 
-def support_function(a: np.ndarray, b: np.ndarray, r: np.ndarray) -> np.ndarray:
+def support_function(
+    a: np.ndarray, b: np.ndarray, r: np.ndarray, brute_force_limit: int = 200_000
+) -> np.ndarray:
     """h(r) = max_k (a_k + r b_k) for every r, via the upper convex hull of (b_k, a_k).
 
     Parameters
     ----------
     a, b : ndarray, shape (n,)
     r : ndarray, any shape
+    brute_force_limit : int
+        Up to this many products a.size * r.size the maximum is taken directly
+        (cheaper than a hull for small problems); above it, by the hull.
 
     Returns
     -------
     ndarray, shape of r
     """
     r = np.asarray(r, dtype=float)
+    if a.size * r.size <= brute_force_limit:
+        return np.max(a[:, None] + np.outer(b, r.ravel()), axis=0).reshape(r.shape)
     try:
         vertices = ConvexHull(np.column_stack([b, a])).vertices  # counter-clockwise
     except (QhullError, ValueError):
@@ -91,6 +98,10 @@ class SweepResult:
         Eq. (30) [-].
     maxima : str
         Reading of Eq. (30).
+    displacement_ratio, velocity_ratio : ndarray, shape (n_t0, n_p, n_v), or None
+        For the ``integral`` reading: max_t int w dx / int w_s dx [-] and
+        max_t int dw/dt dx / int w_s dx [1/s], so that
+        xi = displacement_ratio + b velocity_ratio / (4 u0) for any u0.
     """
 
     durations: np.ndarray
@@ -98,6 +109,8 @@ class SweepResult:
     velocity_gradients: np.ndarray
     xi: np.ndarray
     maxima: str
+    displacement_ratio: np.ndarray | None = None
+    velocity_ratio: np.ndarray | None = None
 
 
 def lift_ratio_sweep(config: Config, pressures, velocity_gradients, durations) -> SweepResult:
@@ -110,7 +123,7 @@ def lift_ratio_sweep(config: Config, pressures, velocity_gradients, durations) -
         ``load.include_weight = false``, ``initial.displacement_amplitude = 0`` and
         ``lift.maxima`` in ("integral", "combined").
     pressures, velocity_gradients, durations : array_like, 1-D
-        p0 [Pa] (nonzero), v_l [1/s], t0 [s] (>= 0).
+        p0 [Pa] (> 0), v_l [1/s], t0 [s] (>= 0).
     """
     p0 = np.atleast_1d(np.asarray(pressures, dtype=float))
     vl = np.atleast_1d(np.asarray(velocity_gradients, dtype=float))
@@ -126,8 +139,8 @@ def lift_ratio_sweep(config: Config, pressures, velocity_gradients, durations) -
     for name, arr in (("pressures", p0), ("velocity_gradients", vl), ("durations", t0s)):
         if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
             raise ParameterError(name, "array", "a non-empty 1-D array of finite numbers")
-    if np.any(p0 == 0):
-        raise ParameterError("pressures", 0.0, "nonzero values (L_s is the divisor)")
+    if np.any(p0 <= 0):
+        raise ParameterError("pressures", float(p0.min()), "> 0 (L_s is the divisor of xi)")
     if np.any(t0s < 0):
         raise ParameterError("durations", float(t0s.min()), "values >= 0 [s]")
 
@@ -152,15 +165,16 @@ def lift_ratio_sweep(config: Config, pressures, velocity_gradients, durations) -
     qs = g / w**2
     b, u0 = plate.width, air.inflow_speed
     xi = np.empty((t0s.size, p0.size, vl.size))
-    sign = np.sign(p0)
-    r = vl[None, :] / np.abs(p0)[:, None]  # (n_p, n_v)
+    ratios = np.empty((2, *xi.shape))
+    r = vl[None, :] / p0[:, None]  # (n_p, n_v)
     for i, t0 in enumerate(t0s):
         c0, s0 = np.cos(w * t0), np.sin(w * t0)
         # Phase I, per unit p0: q = qs - qs cos; per unit v_l: q = (qv / w) sin
         # Phase II from the state at t0: q = a2 cos(w (t - t0)) + (b2 / w) sin(w (t - t0))
         a2p, b2p = qs - qs * c0, qs * w * s0  # displacement, velocity at t0 (unit p0)
         a2v, b2v = (qv / w) * s0, qv * c0  # (unit v_l)
-        n1 = int(np.searchsorted(t, t0, side="right"))  # samples in Phase I (t <= t0)
+        # samples in Phase I (0 <= t <= t0; none for a zero-length pulse)
+        n1 = int(np.searchsorted(t, t0, side="right")) if t0 > 0 else 0
         zero = np.zeros_like(w)
         # columns: W_p, W_v (span integrals of w per unit p0, v_l), V_p, V_v (of dw/dt)
         # Phase I: q_p = qs - qs cos(w t), q_v = (qv / w) sin(w t)
@@ -188,23 +202,16 @@ def lift_ratio_sweep(config: Config, pressures, velocity_gradients, durations) -
             )
             hist = np.column_stack([hist, extra])
         Wp, Wv, Vp, Vv = hist
-        xi[i] = _xi(Wp, Wv, Vp, Vv, sign, r, p0, ws1, u0, b, opts.maxima)
-    return SweepResult(t0s, p0, vl, xi, opts.maxima)
-
-
-def _xi(Wp, Wv, Vp, Vv, sign, r, p0, ws1, u0, b, maxima):
-    out = np.empty(r.shape)
-    for s in (1.0, -1.0):
-        rows = sign == s
-        if not rows.any():
-            continue
-        rr = r[rows]
-        if maxima == "integral":
-            num = 4 * u0 * support_function(s * Wp, Wv, rr) + b * support_function(s * Vp, Vv, rr)
+        if opts.maxima == "integral":
+            ratios[0, i] = support_function(Wp, Wv, r) / ws1
+            ratios[1, i] = support_function(Vp, Vv, r) / ws1
+            xi[i] = ratios[0, i] + b * ratios[1, i] / (4 * u0)
         else:
-            num = support_function(s * (4 * u0 * Wp + b * Vp), 4 * u0 * Wv + b * Vv, rr)
-        out[rows] = np.abs(p0[rows])[:, None] * num / (4 * u0 * p0[rows][:, None] * ws1)
-    return out
+            num = support_function(4 * u0 * Wp + b * Vp, 4 * u0 * Wv + b * Vv, r)
+            xi[i] = num / (4 * u0 * ws1)
+    if opts.maxima == "integral":
+        return SweepResult(t0s, p0, vl, xi, opts.maxima, ratios[0], ratios[1])
+    return SweepResult(t0s, p0, vl, xi, opts.maxima)
 
 
 def config_unit(config: Config) -> Config:

@@ -161,7 +161,8 @@ class ImpulseSolution:
         q = np.empty((t.size, n))
         qdot = np.empty((t.size, n)) if derivatives >= 1 else None
         qddot = np.empty((t.size, n)) if derivatives >= 2 else None
-        forced = t <= self.duration
+        # Phase I is the closed interval [0, t0]; a zero-length pulse has no Phase I at all
+        forced = (t <= self.duration) if self.duration > 0 else np.zeros(t.size, dtype=bool)
         c0, s0 = np.cos(w * self.duration), np.sin(w * self.duration)
         for mask, tau, a, base, v, force in (
             (forced, t, self.q0[k] - qs, qs, self.v0[k], g),

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..lift import compute_lift
-from ..model import build_modes, impulse_solution, static_solution
+from ..model import build_modes, check_sampling, impulse_solution, static_solution
 from ..params import Config
 from . import case
 
@@ -81,6 +81,7 @@ class FigureData:
 
 
 def _window(base: Config) -> np.ndarray:
+    check_sampling(base)
     return np.linspace(0.0, base.time.end, base.time.samples)
 
 
@@ -93,7 +94,7 @@ def span_maxima(number: int, title: str, base: Config, cases: tuple[Case, ...]) 
     curves = []
     for c in cases:
         cfg = c.config(base)
-        w = impulse_solution(cfg).response(x, y, t).displacement.max(axis=0)
+        w = impulse_solution(cfg).displacement(x, y, t).max(axis=0)
         ws = static_solution(cfg).deflection(x, y)
         curves.append(Curve(f"{c.label} dynamic max", x, w, "-"))
         curves.append(Curve(f"{c.label} static", x, ws, "--"))
@@ -108,8 +109,8 @@ def tip_history(number: int, title: str, base: Config, cases: tuple[Case, ...]) 
     t = _window(base)
     curves = []
     for c in cases:
-        r = impulse_solution(c.config(base)).response(p.length, p.width / 2, t)
-        curves.append(Curve(c.label, t, r.displacement[:, 0]))
+        tip = impulse_solution(c.config(base)).displacement(p.length, p.width / 2, t)
+        curves.append(Curve(c.label, t, tip[:, 0]))
     return FigureData(number, title, "time t [s]", "tip deflection w(l, b/2, t) [m]", tuple(curves))
 
 

@@ -31,6 +31,7 @@ import numpy as np
 
 from .. import __version__
 from ..config import dumps, write_atomic
+from ..errors import ParameterError
 from ..lift import compute_lift
 from ..model import build_modes
 from ..params import Config
@@ -98,7 +99,8 @@ class _Renderer:
 
     With ``workers >= 1`` and a platform that can fork, figures go to that many forked
     processes as soon as their data exist (they import matplotlib while the first stages
-    run), so rendering overlaps the computation; with ``workers = 0`` they are rendered in
+    run), so rendering overlaps the computation, and this process takes over the jobs not
+    yet started once it has finished computing; with ``workers = 0`` they are rendered in
     this process at the end.
     """
 
@@ -113,6 +115,7 @@ class _Renderer:
 
             ctx = multiprocessing.get_context("fork")
             self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+            # the workers import matplotlib while this process computes the first stages
             self.futures = [self.pool.submit(_warm_up) for _ in range(workers)]
 
     def submit(self, rel: str, modname: str, data: object) -> None:
@@ -124,8 +127,19 @@ class _Renderer:
         """{relative path: PNG bytes} of every submitted figure."""
         if self.pool is None:
             return {rel: _render((mod, data)) for rel, mod, data in self.jobs}
+        futures = self.futures[-len(self.jobs) :]
+        pngs: list[bytes | None] = [None] * len(self.jobs)
         try:
-            pngs = [f.result() for f in self.futures][-len(self.jobs) :]
+            # share the work: this process takes the jobs the pool has not started, from
+            # the end of the queue, while the pool finishes the others
+            for k in range(len(self.jobs) - 1, -1, -1):
+                if futures[k].cancel():
+                    pngs[k] = _render(self.jobs[k][1:])
+                else:
+                    break
+            for k, f in enumerate(futures):
+                if pngs[k] is None:
+                    pngs[k] = f.result()
         finally:
             self.pool.shutdown()
         return {rel: png for (rel, _, _), png in zip(self.jobs, pngs, strict=True)}
@@ -232,9 +246,12 @@ def reproduce(
     import os
 
     cfg = Config() if config is None else config
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ParameterError("--out", str(out), "a folder (it is an existing file)")
+    out.mkdir(parents=True, exist_ok=True)  # fails early, before any work, if not writable
     say = progress or (lambda msg: print(msg, file=sys.stderr))
     workers = max(0, (os.cpu_count() or 1) - 1) if workers is None else max(0, int(workers))
-    out = Path(out_dir)
     files: list[Path] = []
     seconds: dict[str, float] = {}
     renderer = _Renderer(workers)
@@ -268,6 +285,13 @@ def reproduce(
     write("tables/u0_fit.csv", "\n".join(lines) + "\n")
     renderer.submit("figures/u0_fit.png", "u0_fit", fit)
     gravity = _gravity_evidence(cfg)
+    sens = u0_fit.sensitivity(cfg)
+    lines = ["variant,u0_m_s,rms_rel_error,max_rel_error"]
+    lines += [
+        f'"{r.label}",{r.inflow_speed:.6g},{r.rms_rel_error:.6f},{r.max_rel_error:.6f}'
+        for r in sens
+    ]
+    write("tables/u0_sensitivity.csv", "\n".join(lines) + "\n")
     done("u0 study")
 
     stage("t0 study")
@@ -317,7 +341,7 @@ def reproduce(
         "t0_study": study.summary(),
         "first_frequency_hz": float(modes.frequencies_hz[0]),
     }
-    md = _markdown(cfg, t1, t2, fit, gravity, study, modes)
+    md = _markdown(cfg, t1, t2, fit, gravity, study, modes, sens)
     write(
         "config.toml", dumps(cfg, header="Resolved configuration of this dragonwing reproduce run.")
     )
@@ -340,11 +364,32 @@ def _fmt(x: float, digits: int = 4) -> str:
     return f"{x:.{digits}f}"
 
 
-def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
+def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
     d, air, lift, load = cfg.discretisation, cfg.air, cfg.lift, cfg.load
     s = study.summary()
     T = study.period
     best = fit.best
+    mine = fit.row(d.form, lift.maxima)
+    fitted_here = np.isfinite(mine.inflow_speed) and np.isclose(
+        air.inflow_speed, mine.inflow_speed, rtol=1e-3
+    )
+    step = load.duration >= cfg.time.end
+    pulse = (
+        f"t0 = {load.duration:g} s >= the window, so the load stays on throughout (a step load)"
+        if step
+        else f"t0 = {load.duration:g} s, released inside the 0-{cfg.time.end:g} s window"
+    )
+    fitted = [r for r in fit.rows if np.isfinite(r.inflow_speed)]
+    by_form = {}
+    for r in sorted(fitted, key=lambda r: r.rms_rel_error):
+        by_form.setdefault(r.form, r)
+    form_order = list(by_form.values())  # best row of each form, best form first
+    velocity_rows = fitted
+    disp = [r for r in fit.rows if r.maxima == "displacement"]
+    disp_xi = [c[3] for r in disp for c in r.cells]
+    errs = np.array([r.rel_error for r in t1.rows + t2.rows])
+    rms_here = float(np.sqrt(np.mean(np.array([c.rel_error for c in t1.rows[:3]
+                                               + t2.rows[1:]]) ** 2)))  # fmt: skip
     lines = [
         '# dragonwing: reproduction of "Impact Dynamics of a Dragonfly Wing"',
         "",
@@ -352,9 +397,9 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
         f"{d.nx} x {d.ny} terms, {d.roots} roots. Lift: chord reading `{lift.chord}`, maxima "
         f"reading `{lift.maxima}`, static baseline `{lift.static_method}`, "
         f"u0 = {air.inflow_speed:g} m/s, Delta t = {air.averaging_time:g} s. "
-        f"Pulse t0 = {load.duration:g} s, window 0 to {cfg.time.end:g} s "
-        f"({cfg.time.samples} samples), plate weight in the load: {load.include_weight}. "
-        f"First natural frequency {modes.frequencies_hz[0]:.2f} Hz (T = {1e3 * T:.4f} ms).",
+        f"Pulse: {pulse}; {cfg.time.samples} samples; plate weight in the load: "
+        f"{load.include_weight}. First natural frequency {modes.frequencies_hz[0]:.2f} Hz "
+        f"(T = {1e3 * T:.4f} ms).",
         "",
         "Repeat this run with `dragonwing reproduce --config config.toml`.",
         "",
@@ -369,18 +414,43 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
               f"{100 * r.rel_error:+.2f} %") for r in t.rows],
         ))  # fmt: skip
         lines += ["", f"![Table {t.number}: paper vs dragonwing](figures/table{t.number}.png)", ""]
-    errs = np.array([r.rel_error for r in t1.rows + t2.rows])
+    u0_note = (
+        "the fitted u0 of this reading"
+        if fitted_here
+        else f"u0 = {air.inflow_speed:g} m/s; the fitted u0 of this reading is "
+        f"{mine.inflow_speed:.4g} m/s, with RMS {100 * mine.rms_rel_error:.2f} %"
+    )
     lines += [
-        f"Largest deviation from the paper: {100 * np.abs(errs).max():.2f} % "
-        f"(RMS over the five distinct cells {100 * best.rms_rel_error:.2f} % at the fitted u0). "
-        "The paper's values cannot be matched to their 4 printed decimals with any single u0 "
-        "(nor with any reading below). With the weight term off, xi depends on r = v_l / p0 "
-        "alone; the increments of xi between the distinct ratios r = 0.002, 0.004, 0.02, 0.04 "
-        f"are {_increments(PAPER_CELLS.values())} in the paper and "
-        f"{_increments(c[3] for c in best.cells)} in the model at the fitted u0: "
-        "the shapes of the two curves differ, which no single u0 can absorb. "
-        "The model does reproduce every qualitative statement of §5: xi > 1, xi falling with the "
-        "load at fixed v_l, xi rising with v_l at fixed p0.",
+        f"Largest deviation from the paper: {100 * np.abs(errs).max():.2f} %, RMS over the five "
+        f"distinct cells {100 * rms_here:.2f} % ({u0_note}). With the weight term off, xi "
+        "depends on r = v_l / p0 alone; the increments of xi between the distinct ratios "
+        f"r = 0.002, 0.004, 0.02, 0.04 are {_increments(PAPER_CELLS.values())} in the paper and "
+        f"{_increments(c[3] for c in mine.cells)} in the model (reading `{lift.maxima}` at its "
+        "fitted u0): the shapes of the two curves differ, which one u0 cannot absorb. The "
+        "paper's 4 printed decimals are not reached by any reading at its fitted u0 (smallest "
+        f"RMS {100 * best.rms_rel_error:.2f} %, `{best.form}`/`{best.maxima}`), nor by any "
+        "variant of the unstated settings below.",
+        "",
+        "Qualitatively, §5 says xi > 1, xi falls with the load at fixed v_l and rises with v_l "
+        "at fixed p0. Here: "
+        + (
+            "xi > 1 in every cell"
+            if all(r.xi_model > 1 for r in t1.rows + t2.rows)
+            else "xi <= 1 in some cells"
+        )
+        + "; "
+        + (
+            "falls"
+            if t1.rows[0].xi_model > t1.rows[1].xi_model > t1.rows[2].xi_model
+            else "does not fall monotonically"
+        )
+        + " with p0; "
+        + (
+            "rises"
+            if t2.rows[0].xi_model < t2.rows[1].xi_model < t2.rows[2].xi_model
+            else "does not rise monotonically"
+        )
+        + " with v_l.",
         "",
         "## The u0 study",
         "",
@@ -403,12 +473,41 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
         ),
         "",
         f"Best: form `{best.form}`, reading `{best.maxima}`, u0 = {best.inflow_speed:.4f} m/s "
-        f"(RMS {100 * best.rms_rel_error:.2f} %). The `displacement` reading (d/dt of a "
-        "time-independent w_m is zero) gives xi close to 2 for every cell and cannot reach the "
-        "paper's 4-5.5 at any u0: the paper's ratio must contain a velocity term. The fitted u0 "
-        "is a plausible take-off flow speed of order 1-2 m/s in every velocity reading.",
+        f"(RMS {100 * best.rms_rel_error:.2f} %); the best of each form: "
+        + ", ".join(f"`{r.form}` {100 * r.rms_rel_error:.2f} % (`{r.maxima}`)" for r in form_order)
+        + ". The `displacement` reading (d/dt of a time-independent w_m is zero) gives xi from "
+        f"{min(disp_xi):.2f} to {max(disp_xi):.2f} and cannot reach the paper's "
+        f"{min(PAPER_CELLS.values()):.2f}-{max(PAPER_CELLS.values()):.2f} at any u0: the paper's "
+        "ratio must contain a velocity term. The velocity readings give u0 from "
+        f"{min(r.inflow_speed for r in velocity_rows):.3g} to "
+        f"{max(r.inflow_speed for r in velocity_rows):.3g} m/s.",
         "",
         "![u0 fit: every reading at its fitted u0](figures/u0_fit.png)",
+        "",
+        "### How much the unstated settings matter",
+        "",
+        "The fit repeated (reading `integral`) with one setting the paper does not state "
+        "changed at a time (`tables/u0_sensitivity.csv`):",
+        "",
+        _md_table(
+            ["variant", "fitted u0 [m/s]", "RMS rel. error", "max rel. error"],
+            [
+                (
+                    r.label,
+                    f"{r.inflow_speed:.4f}",
+                    f"{100 * r.rms_rel_error:.2f} %",
+                    f"{100 * r.max_rel_error:.2f} %",
+                )
+                for r in sens
+            ],
+        ),
+        "",
+        "Across these variants the RMS misfit ranges from "
+        f"{100 * min(r.rms_rel_error for r in sens):.2f} % to "
+        f"{100 * max(r.rms_rel_error for r in sens):.2f} % and the fitted u0 from "
+        f"{min(r.inflow_speed for r in sens):.4g} to {max(r.inflow_speed for r in sens):.4g} "
+        "m/s: the unstated settings account for part of the misfit, and no variant comes "
+        "near the printed 4 decimals (a misfit of order 1e-4).",
         "",
         "## Why two cells of Tables 1 and 2 agree to the 4th decimal",
         "",
@@ -419,11 +518,16 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
         f"gives {gravity['xi_1_0.02_weight_False']:.10f} and "
         f"{gravity['xi_5_0.1_weight_False']:.10f}. With the plate weight rho h g = "
         f"{cfg.plate.areal_density * load.gravity:.3f} Pa added to the load (Eq. 16), which "
-        "is of the same size as p0 and does not scale with it, they become "
+        "does not scale with p0, they become "
         f"{gravity['xi_1_0.02_weight_True']:.4f} and {gravity['xi_5_0.1_weight_True']:.4f}. "
         "The paper's near-equality (a difference of 1 in the 4th decimal, i.e. rounding or "
         "sampling) therefore shows that its Tables were computed **without** the weight term "
-        "of Eq. (16); dragonwing's default `load.include_weight = false` follows.",
+        "of Eq. (16)"
+        + (
+            "; this run follows (`load.include_weight = false`)."
+            if not load.include_weight
+            else "; this run nevertheless includes it (`load.include_weight = true`)."
+        ),
         "",
         "## The t0 study and the §5 claim",
         "",
@@ -439,12 +543,10 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
         f"T ({1e3 * s['phase_one_peak_s']:.3f} ms), the time of the Phase I peak, and stays "
         f"within 1 % of its long-pulse value for t0 >= "
         f"{s['displacement_saturates_at_t0_over_T']:.3f} T.",
-        f"- The maximum of L(t) (Eq. 31) and xi first peak at t0 = "
-        f"{s['lift_first_peaks_at_t0_over_T']:.3f} T and "
-        f"{s['xi_first_peaks_at_t0_over_T']:.3f} T, and do **not** stay there: they fall again "
-        "as t0 approaches T, and recur with period T in t0, because the free vibration after "
-        "the pulse is largest when the load is released near the maximum deflection.",
-        "- By reading of Eq. (30), xi first peaks at t0 / T = "
+        f"- Over the first period of t0, max L(t) (Eq. 31) is largest at t0 = "
+        f"{s['lift_first_peaks_at_t0_over_T']:.3f} T and xi at "
+        f"{s['xi_first_peaks_at_t0_over_T']:.3f} T.",
+        "- By reading of Eq. (30), xi is largest over the first period at t0 / T = "
         + ", ".join(f"{v:.3f} (`{k}`)" for k, v in s["xi_first_peaks_by_reading"].items())
         + ". It reaches a plateau for longer pulses only in "
         + (
@@ -455,57 +557,76 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes) -> str:
             )
             or "no reading"
         )
-        + "; in the others it oscillates with period T in t0.",
+        + "; otherwise it oscillates with period T in t0: the free vibration after the pulse "
+        "is largest when the load is released near the maximum deflection.",
         f"- The circulatory lift (proportional to int dw/dt dx) first peaks at t = "
-        f"{s['velocity_peak_over_T']:.3f} T under a long pulse; the model's lift period is T.",
+        f"{s['velocity_peak_over_T']:.3f} T under a long pulse.",
         "",
         'Verdict: in the model a threshold t0 beyond which the peak is "obtained" exists only '
         "for quantities built from the maximum displacement (the maximum tip deflection, and xi "
         "in the `displacement` reading, which cannot reproduce Tables 1-2); it lies at "
         f"{s['displacement_saturates_at_t0_over_T']:.3f}-{s['phase_one_peak_over_T']:.3f} T, "
-        f"not {T0_CLAIM_RATIO} T. The lift L(t) and xi in every velocity reading first peak "
-        "near t0 = T/2 and then oscillate with period T in t0. In a linear model L(t) "
-        "oscillates at the plate's own frequencies, so a lift period T0 = 0.632 T, as the "
-        "paper's numbers imply, has no counterpart here.",
+        f"not {T0_CLAIM_RATIO} T. The lift and xi in the velocity readings peak near "
+        "t0 = T/2 and then vary periodically with t0. In a linear model L(t) oscillates at the "
+        "plate's own frequencies, so a lift period T0 = 0.632 T, as the paper's numbers imply, "
+        "has no counterpart here.",
         "",
         "![t0 study](figures/t0_study.png)",
         "",
         "## Figures 7-15",
         "",
+        "The peaks of L(t) in Figs. 9, 12 and 15 contain the added-mass term "
+        "(pi/4) rho0 b^2 int d^2w/dt^2 dx, which the highest modes of the truncation dominate "
+        "and which jumps when the load is released: the peak values of L(t) depend on the "
+        "number of terms (by several per cent between 10 x 10 and 30 x 16), unlike xi.",
+        "",
     ]
     for n, modname in FIGURES.items():
         lines += [f"![Fig. {n}](figures/{modname}.png)", ""]
+    forms_text = (
+        f"the u0 fit prefers `{form_order[0].form}` "
+        f"({100 * form_order[0].rms_rel_error:.2f} % against "
+        f"{100 * form_order[-1].rms_rel_error:.2f} %)"
+    )
     lines += [
         "## Open points of the paper and the decisions taken",
         "",
-        "- **u0** (never given): fitted to Tables 1-2, see the u0 study; default "
+        "- **u0** (never given): fitted to Tables 1-2, see the u0 study; this run "
         f"{air.inflow_speed:g} m/s.",
-        "- **Delta t** (never given): cancels in xi; sets L_s and L_m. Default "
-        f"{air.averaging_time:g} s, about half the first period (the time from rest to the "
-        "first maximum under a step load).",
+        "- **Delta t** (never given): cancels in xi; sets L_s and L_m. This run "
+        f"{air.averaging_time:g} s (the default, 2 ms, is about half the first period: the "
+        "time from rest to the first maximum under a step load).",
         '- **Eq. (15)** (garbled): `form = "ritz"` (energy form with Poisson and twisting '
-        'terms, symmetric) is the default; `form = "galerkin"` (phi_i times the biharmonic '
-        "of phi_j, no nu, no twisting energy: torsion modes fall onto the bending frequencies) "
-        "is available. The u0 fit prefers ritz.",
-        "- **Weight rho h g in Eq. (16)**: off by default; the equal cells of Tables 1-2 show "
-        "the paper's tables exclude it (above).",
-        f"- **Maxima w_m and the rate of w_m in Eq. (30)**: reading `{lift.maxima}` (the best "
-        "fit); `pointwise`, `integral`, `combined`, `displacement` are options.",
-        f"- **Chord position of w**: `{lift.chord}`; `chord_average` is an option.",
-        f"- **t0 of Tables 1-2 and the window** (never given): t0 = {load.duration:g} s, "
-        f"window {cfg.time.end:g} s (the load stays on through the window, a step load).",
+        'terms, symmetric) or `form = "galerkin"` (phi_i times the biharmonic of phi_j, no nu, '
+        f"no twisting energy: torsion modes fall onto the bending frequencies); {forms_text}. "
+        f"This run: `{d.form}`.",
+        "- **Weight rho h g in Eq. (16)**: the equal cells of Tables 1-2 show the paper's "
+        "tables exclude it (above). This run: "
+        f"`include_weight = {str(load.include_weight).lower()}`.",
+        f"- **Maxima w_m and the rate of w_m in Eq. (30)**: this run `{lift.maxima}`"
+        + (
+            " (the best fit)"
+            if (lift.maxima, d.form) == (best.maxima, best.form)
+            else f" (the best fit is `{best.maxima}` with `{best.form}`)"
+        )
+        + "; `pointwise`, `integral`, `combined`, `displacement` are the options.",
+        f"- **Chord position of w**: `{lift.chord}`; the other option is "
+        + ("`chord_average`." if lift.chord == "midchord" else "`midchord`."),
+        f"- **t0 of Tables 1-2 and the window** (never given): this run {pulse}. See the "
+        "sensitivity table for other choices.",
         "- **The t0 claim**: see the t0 study.",
-        "- **N_l, N_b** (never given): 10 x 10 beam-function terms for the reproduction.",
-        '- **Roots of Eqs. (18)-(19)**: exact roots by default; `roots = "paper"` uses the '
-        "printed 5-6 digit constants.",
-        "- **Eqs. (20)-(21)**: the initial state is projected with the mass matrix; for "
-        "orthonormal beam functions this equals the printed diagonal form.",
-        "- **v_l** has units of 1/s (initial velocity v_l x).",
+        f"- **N_l, N_b** (never given): this run {d.nx} x {d.ny} {d.basis} terms "
+        "(the default is the paper's basis, 10 x 10 beam functions).",
+        f"- **Roots of Eqs. (18)-(19)**: this run `{d.roots}`; `paper` uses the printed 5-6 "
+        "digit constants and the asymptotic roots.",
+        f"- **Eqs. (20)-(21)**: this run projects the initial state with `{d.projection}`; for "
+        "orthonormal beam functions the mass projection equals the printed diagonal form.",
+        "- **v_l** has units of 1/s (initial velocity v_l x); w_l of 1/m^3.",
         "- **Eq. (25) to (26)**: an exact identity (sin theta cos theta u^2 = v u0), not a "
         "small-angle step; the full Kutta-Joukowski magnitude of Eq. (24) is larger by "
         "sqrt(1 + (v/u0)^2).",
         "- **Eq. (8) and Appendix A** (damaged): re-derived, see `docs/chang.md`; the static "
-        f"baseline here is `{lift.static_method}`.",
+        f"baseline of this run is `{lift.static_method}`.",
         "",
     ]
     return "\n".join(lines)

@@ -92,10 +92,10 @@ class T0Study:
         """Key numbers of the study, SI units and fractions of T."""
 
         def first_peak(values: np.ndarray) -> float:
-            # t0 / T of the first local maximum of ``values`` over the sweep
-            inner = np.flatnonzero((values[1:-1] >= values[:-2]) & (values[1:-1] > values[2:]))
-            k = inner[0] + 1 if inner.size else int(np.argmax(values))
-            return float(self.fractions[k])
+            # t0 / T of the largest value over the first period of t0 (0 <= t0 <= T); a
+            # local bump is not a peak (the lift's high-mode content makes several)
+            first = self.fractions <= 1.0 + 1e-12
+            return float(self.fractions[first][int(np.argmax(values[first]))])
 
         return {
             "period_s": self.period,
@@ -133,7 +133,7 @@ def compute(
     base: Config | None = None,
     fractions=None,
     after: float = 2.0,
-    samples_per_period: int = 400,
+    samples_per_period: int = 200,
 ) -> T0Study:
     """Sweep t0 / T over ``fractions`` (default 0 to 3 in steps of 0.025).
 

@@ -8,8 +8,12 @@ for the ``pointwise``, ``integral`` and ``displacement`` readings (B = 0 for the
 last, so u0 is then undetermined), and a piecewise form of the same for
 ``combined`` (the time of the maximum depends on u0). u0 is fitted, one
 parameter, by least squares of the *relative* errors over the five distinct
-cells of Tables 1-2 (closed form in s = 1/u0 for the first three readings, a
-bounded scalar search for ``combined``), for each stiffness form.
+cells of Tables 1-2 (closed form in s = 1/u0 for ``pointwise`` and ``integral``,
+a bounded golden-section search for ``combined``), for each stiffness form.
+
+:func:`sensitivity` repeats the fit with the settings the paper does not give
+changed one at a time (the window, the basis, the pulse duration t0), to show
+how much of the remaining misfit they can absorb.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from ..lift import MAXIMA, LiftResult, compute_lift, lift_ratio
 from ..params import FORM_CHOICES, Config
 from . import PAPER_CELLS, case
 
-__all__ = ["FitRow", "U0Fit", "compute", "plot"]
+__all__ = ["FitRow", "SensitivityRow", "U0Fit", "compute", "plot", "sensitivity"]
 
 
 @dataclass(frozen=True)
@@ -79,9 +83,7 @@ def fit_cells(results: dict, chord_length: float, maxima: str) -> float:
             r = results[k]
             _, int_w, int_v = lift_ratio(r.history, 1.0, chord_length, maxima)
             A[i], B[i] = int_w / r.int_ws, chord_length * int_v / (4 * r.int_ws)
-        c = np.array([v for _, v in cells])
-        s = np.sum(B / c * (1 - A / c)) / np.sum((B / c) ** 2)
-        return float(1.0 / s)
+        return _closed_form_u0(A, B)
 
     def objective(log_u: float) -> float:
         u = np.exp(log_u)
@@ -107,6 +109,88 @@ def _golden(f, lo: float, hi: float, tol: float = 1e-10) -> float:
             d = lo + g * (hi - lo)
             fd = f(d)
     return 0.5 * (lo + hi)
+
+
+def _closed_form_u0(A: np.ndarray, B: np.ndarray) -> float:
+    """u0 minimising sum((A + B / u0) / c - 1)^2 over the cells c (NaN if not positive)."""
+    c = np.array(list(PAPER_CELLS.values()))
+    s = np.sum(B / c * (1 - A / c)) / np.sum((B / c) ** 2)
+    return float(1.0 / s) if s > 0 else float("nan")
+
+
+def _errors(xi: np.ndarray) -> tuple[float, float]:
+    rel = xi / np.array(list(PAPER_CELLS.values())) - 1
+    return float(np.sqrt(np.mean(rel**2))), float(np.abs(rel).max())
+
+
+@dataclass(frozen=True)
+class SensitivityRow:
+    """The u0 fit with one unstated setting changed.
+
+    Attributes
+    ----------
+    label : str
+        What was changed.
+    inflow_speed : float
+        Refitted u0 [m/s].
+    rms_rel_error, max_rel_error : float
+        Over the five distinct cells [-].
+    """
+
+    label: str
+    inflow_speed: float
+    rms_rel_error: float
+    max_rel_error: float
+
+
+def sensitivity(base: Config | None = None, t0_fractions=None) -> tuple[SensitivityRow, ...]:
+    """Refit u0 (``integral`` reading) with the window, the basis or t0 changed.
+
+    Uses the exact linear sweep (:func:`dragonwing.sweep.lift_ratio_sweep`), which for the
+    ``integral`` reading returns A and B of xi = A + B / u0 directly.
+
+    Parameters
+    ----------
+    base : Config, optional
+        The reference settings (default :class:`Config()`), read with ``maxima="integral"``.
+    t0_fractions : array_like, optional
+        t0 / T values scanned for the best pulse duration (default 0.25 to 2 by 0.025).
+    """
+    from ..model import build_modes
+    from ..params import Discretisation
+    from ..sweep import lift_ratio_sweep
+
+    base = Config() if base is None else base
+    base = replace(base, lift=replace(base.lift, maxima="integral"))
+    p0 = np.array(sorted({k[0] for k in PAPER_CELLS}))
+    vl = np.array(sorted({k[1] for k in PAPER_CELLS}))
+    idx = [(int(np.searchsorted(p0, a)), int(np.searchsorted(vl, b))) for a, b in PAPER_CELLS]
+
+    def fit(cfg: Config, durations) -> list[tuple[float, float, float]]:
+        res = lift_ratio_sweep(cfg, p0, vl, durations)
+        out = []
+        for k in range(len(durations)):
+            A = np.array([res.displacement_ratio[k][i, j] for i, j in idx])
+            B = np.array([res.velocity_ratio[k][i, j] for i, j in idx]) * cfg.plate.width / 4
+            u = _closed_form_u0(A, B)
+            out.append((u, *_errors(A + B / u)))
+        return out
+
+    rows = []
+    step = max(base.load.duration, base.time.end)
+    rows.append(SensitivityRow("as configured", *fit(base, [base.load.duration])[0]))
+    for end in (0.005, 0.02):
+        samples = int(base.time.samples * end / base.time.end)
+        cfg = replace(base, time=replace(base.time, end=end, samples=samples))
+        rows.append(SensitivityRow(f"window {1e3 * end:g} ms, step load", *fit(cfg, [end])[0]))
+    leg = replace(base, discretisation=Discretisation(nx=20, ny=12, basis="legendre"))
+    rows.append(SensitivityRow("Legendre 20 x 12 terms (converged)", *fit(leg, [step])[0]))
+    T = float(build_modes(base.plate, base.discretisation).periods_s[0])
+    fr = np.arange(0.25, 2.0001, 0.025) if t0_fractions is None else np.asarray(t0_fractions)
+    scan = fit(base, fr * T)
+    k = int(np.argmin([r[1] for r in scan]))
+    rows.append(SensitivityRow(f"t0 = {fr[k]:.2f} T, fitted together with u0", *scan[k]))
+    return tuple(rows)
 
 
 def compute(base: Config | None = None, forms=FORM_CHOICES, maxima=tuple(MAXIMA)) -> U0Fit:
