@@ -77,10 +77,17 @@ def test_figure_modules_compute_and_plot(n):
 
 def test_fig07_dynamic_exceeds_static():
     data = importlib.import_module("dragonwing.paper.fig07").compute(low())
-    dyn = [c for c in data.curves if "dynamic" in c.label]
+    dyn = [c for c in data.curves if c.label.endswith(", max")]
     sta = [c for c in data.curves if "static" in c.label]
+    assert len(dyn) == len(sta) == 3
     for d, s in zip(dyn, sta, strict=True):
         assert d.y[-1] > s.y[-1] > 0
+
+
+def test_fig13_draws_one_static_curve():
+    """Only t0 differs between the curves of Fig. 13, so the static deflection is drawn once."""
+    data = importlib.import_module("dragonwing.paper.fig13").compute(low())
+    assert [c.label for c in data.curves if "static" in c.label] == ["static (all cases)"]
 
 
 def test_reproduce_end_to_end(tmp_path, capsys):

@@ -91,13 +91,17 @@ def span_maxima(number: int, title: str, base: Config, cases: tuple[Case, ...]) 
     x = np.linspace(0.0, p.length, 61)
     y = np.full_like(x, p.width / 2)
     t = _window(base)
-    curves = []
+    curves, statics = [], []
     for c in cases:
         cfg = c.config(base)
         w = impulse_solution(cfg).displacement(x, y, t).max(axis=0)
-        ws = static_solution(cfg).deflection(x, y)
-        curves.append(Curve(f"{c.label} dynamic max", x, w, "-"))
-        curves.append(Curve(f"{c.label} static", x, ws, "--"))
+        curves.append(Curve(f"{c.label}, max", x, w, "-"))
+        statics.append((c.label, static_solution(cfg).deflection(x, y)))
+    if all(np.array_equal(ws, statics[0][1]) for _, ws in statics):
+        # the same static deflection for every case (only t0 differs): one curve
+        curves.append(Curve("static (all cases)", x, statics[0][1], "--"))
+    else:
+        curves += [Curve(f"{label} static", x, ws, "--") for label, ws in statics]
     return FigureData(
         number, title, "span position x [m]", "deflection w(x, b/2) [m]", tuple(curves)
     )
@@ -136,19 +140,23 @@ def plot_curves(data: FigureData, ax=None):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        fig, ax = plt.subplots(figsize=(5.0, 3.6))
-        # fixed margins: no layout pass
-        fig.subplots_adjust(left=0.15, right=0.97, bottom=0.13, top=0.88)
+        fig, ax = plt.subplots(figsize=(5.0, 4.2))
+        # fixed margins (no layout pass), room for the legend below the axes
+        fig.subplots_adjust(left=0.15, right=0.97, bottom=0.3, top=0.9)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     groups: dict[str, str] = {}
     for c in data.curves:
-        key = c.label.replace(" dynamic max", "").replace(" static", "")
-        color = groups.setdefault(key, colors[len(groups) % len(colors)])
+        key = c.label.replace(", max", "").replace(" static", "")
+        color = (
+            "k"
+            if key.startswith("static (all")
+            else groups.setdefault(key, colors[len(groups) % len(colors)])
+        )
         ax.plot(c.x, c.y, c.style, color=color, lw=1.2, label=c.label)
     ax.set_xlabel(data.xlabel)
     ax.set_ylabel(data.ylabel)
     ax.set_title(f"Fig. {data.number}: {data.title}", fontsize=9)
     ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 3))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
     return ax

@@ -10,7 +10,7 @@ from ._figures import Case, FigureData, plot_curves, span_maxima
 
 __all__ = ["cases", "compute", "plot"]
 
-TITLE = "Max dynamic and static deflection, v_l = 0.02"
+TITLE = "Max dynamic and static deflection, v_l = 0.02 1/s"
 
 
 def cases(base: Config) -> tuple[Case, ...]:

@@ -11,7 +11,7 @@ from .fig07 import cases  # the same curves as Fig. 7
 
 __all__ = ["cases", "compute", "plot"]
 
-TITLE = "Tip deflection, v_l = 0.02"
+TITLE = "Tip deflection, v_l = 0.02 1/s"
 
 
 def compute(base: Config | None = None) -> FigureData:

@@ -11,7 +11,7 @@ from .fig07 import cases  # the same curves as Fig. 7
 
 __all__ = ["cases", "compute", "plot"]
 
-TITLE = "Lift, v_l = 0.02"
+TITLE = "Lift, v_l = 0.02 1/s"
 
 
 def compute(base: Config | None = None) -> FigureData:

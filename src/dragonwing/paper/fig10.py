@@ -10,7 +10,7 @@ from ._figures import Case, FigureData, plot_curves, span_maxima
 
 __all__ = ["cases", "compute", "plot"]
 
-TITLE = "Max dynamic and static deflection, p0 = 5"
+TITLE = "Max dynamic and static deflection, p0 = 5 Pa"
 
 
 def cases(base: Config) -> tuple[Case, ...]:

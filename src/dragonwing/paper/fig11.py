@@ -11,7 +11,7 @@ from .fig10 import cases  # the same curves as Fig. 10
 
 __all__ = ["cases", "compute", "plot"]
 
-TITLE = "Tip deflection, p0 = 5"
+TITLE = "Tip deflection, p0 = 5 Pa"
 
 
 def compute(base: Config | None = None) -> FigureData:

@@ -11,7 +11,7 @@ from ._figures import Case, FigureData, period, plot_curves, span_maxima
 
 __all__ = ["cases", "compute", "plot"]
 
-TITLE = "Max dynamic and static deflection, several t0"
+TITLE = "Max dynamic and static deflection, several t0\np0 = 5 Pa, v_l = 0.02 1/s"
 
 #: Pulse durations as fractions of the first natural period T (the paper: t0 <= 0.3159 T).
 DURATION_FRACTIONS = (0.1, 0.2, 0.3159)
@@ -21,7 +21,7 @@ def cases(base: Config) -> tuple[Case, ...]:
     """The curves of Fig. 13."""
     T = period(base)
     return tuple(
-        Case(f"t0 = {f:g} T = {f * T:.3g} s", 5.0, 0.02, f * T) for f in DURATION_FRACTIONS
+        Case(f"t0 = {f:g} T ({1e3 * f * T:.3g} ms)", 5.0, 0.02, f * T) for f in DURATION_FRACTIONS
     )
 
 

@@ -12,7 +12,7 @@ from .fig13 import cases  # the same curves as Fig. 13
 
 __all__ = ["cases", "compute", "plot"]
 
-TITLE = "Tip deflection, several t0"
+TITLE = "Tip deflection, several t0\np0 = 5 Pa, v_l = 0.02 1/s"
 
 
 def compute(base: Config | None = None) -> FigureData:

@@ -211,9 +211,9 @@ def plot(study: T0Study, ax=None):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        fig, ax = plt.subplots(figsize=(5.5, 3.6))
-        # fixed margins: no layout pass
-        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.13, top=0.91)
+        fig, ax = plt.subplots(figsize=(5.5, 4.2))
+        # fixed margins (no layout pass), room for the legend below the axes
+        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.3, top=0.92)
     fr = study.fractions
     ax.plot(
         fr, study.max_tip_deflection / study.max_tip_deflection.max(), label="max tip w / its max"
@@ -229,5 +229,5 @@ def plot(study: T0Study, ax=None):
         f"t0 study, p0 = 5 Pa, v_l = 0.02 1/s, T = {1e3 * study.period:.3f} ms", fontsize=9
     )
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2, frameon=False)
     return ax

@@ -236,9 +236,9 @@ def plot(fit: U0Fit, ax=None):
     import matplotlib.pyplot as plt
 
     if ax is None:
-        fig, ax = plt.subplots(figsize=(6.0, 4.0))
-        # fixed margins: no layout pass
-        fig.subplots_adjust(left=0.1, right=0.97, bottom=0.14, top=0.92)
+        fig, ax = plt.subplots(figsize=(6.0, 5.0))
+        # fixed margins (no layout pass), room for the legend below the axes
+        fig.subplots_adjust(left=0.1, right=0.97, bottom=0.4, top=0.93)
     labels = [f"p0={p0:g}\nv_l={vl:g}" for (p0, vl) in PAPER_CELLS]
     xpos = np.arange(len(labels))
     ax.plot(xpos, list(PAPER_CELLS.values()), "ks", ms=8, label="paper", zorder=5)
@@ -250,6 +250,6 @@ def plot(fit: U0Fit, ax=None):
     ax.set_xticks(xpos, labels, fontsize=8)
     ax.set_ylabel("lift ratio xi [-]")
     ax.set_title("Tables 1-2: paper vs model at the fitted u0")
-    ax.legend(fontsize=6, ncol=2, loc="upper left")
+    ax.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False)
     ax.grid(alpha=0.3)
     return ax
