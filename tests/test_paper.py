@@ -72,6 +72,12 @@ def test_figure_modules_compute_and_plot(n):
     ax = mod.plot(data)
     assert "[" in ax.get_xlabel() and "[" in ax.get_ylabel()  # units on both axes
     assert ax.get_legend() is not None
+    # readable: the legend sits outside the data area and inside the figure
+    fig = ax.figure
+    fig.canvas.draw()
+    legend = ax.get_legend().get_window_extent()
+    assert legend.y1 <= ax.get_window_extent().y0
+    assert legend.x0 >= 0 and legend.x1 <= fig.bbox.width and legend.y0 >= 0
     assert data.to_csv().startswith("curve,x,y\n")
 
 

@@ -388,7 +388,11 @@ _COMMAND_FLAGS: dict[str, tuple[str, ...]] = {
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="dragonwing", description=__doc__.splitlines()[0])
+    parser = _Parser(
+        prog="dragonwing",
+        description="Impact dynamics of flexible insect wings: a cantilever Kirchhoff plate, its "
+        "pulse response and quasi-steady lift (Impact Dynamics of a Dragonfly Wing).",
+    )
     parser.add_argument("--version", action="version", version=f"dragonwing {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, (_, help_) in COMMANDS.items():
