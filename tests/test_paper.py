@@ -176,3 +176,28 @@ def test_t0_study_claims_hold():
     plateaus = s["xi_saturates_by_reading"]
     assert plateaus["displacement"] is not None
     assert all(plateaus[k] is None for k in ("pointwise", "integral", "combined"))
+
+
+def test_reproduce_refuses_before_writing(tmp_path, capsys):
+    """What the reproduction cannot do is refused before any output, in one line."""
+    out = tmp_path / "never"
+    cfg = tmp_path / "w.toml"
+    cfg.write_text("[load]\ninclude_weight = true\n")
+    for argv in (["--config", str(cfg)], ["--t-end", "0.001"], ["--samples", "10"]):
+        assert main(["reproduce", *argv, "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "Traceback" not in err
+        assert not out.exists()
+    assert main(["reproduce", "--out", ""]) == 2
+    assert "--out" in capsys.readouterr().err
+
+
+def test_u0_fit_records_a_refused_form():
+    """With the Legendre basis the Galerkin reading cannot be assembled: its rows are kept,
+    empty, with the reason, and the best fit comes from the other form."""
+    cfg = Config(discretisation=Discretisation(nx=6, ny=4, basis="legendre"),
+                 time=TimeWindow(samples=801))  # fmt: skip
+    fit = u0_fit.compute(cfg)
+    refused = [r for r in fit.rows if r.form == "galerkin"]
+    assert refused and all(not r.cells and "galerkin" in r.note for r in refused)
+    assert fit.best.form == "ritz"

@@ -382,8 +382,8 @@ _COMMAND_FLAGS: dict[str, tuple[str, ...]] = {
     "impulse": _DISCRETISATION + _LOAD + _WINDOW,
     "lift": _DISCRETISATION + _LOAD + _WINDOW + _LIFT,
     "convergence": (),  # the plate comes from --config; the bases and term counts are fixed
-    # the paper's cases fix p0 and v_l
-    "reproduce": (*_DISCRETISATION, "t0", "weight", "wl", *_WINDOW, *_LIFT),
+    # the paper's cases fix p0 and v_l, and exclude the weight and w_l
+    "reproduce": (*_DISCRETISATION, "t0", *_WINDOW, *_LIFT),
 }
 
 

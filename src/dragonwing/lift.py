@@ -321,7 +321,13 @@ def compute_lift(config: Config, solution: ImpulseSolution | None = None) -> Lif
         )
     from .model import check_sampling
 
-    check_sampling(config)
+    period = check_sampling(config)
+    if config.time.end < period:
+        raise ParameterError(
+            "time.end",
+            config.time.end,
+            f">= the first natural period T = {period:.4g} s for the maxima of Eq. (30)",
+        )
     if solution is None:
         return _cached_lift(config)
     return _compute_lift(config, solution)

@@ -223,7 +223,7 @@ class Load(_Section):
 
     section = "load"
     pressure: float = _f(5.0, real, "load amplitude p0 [Pa]")
-    duration: float = _f(0.01, nonnegative, "pulse duration t0 [s]")
+    duration: float = _f(0.01, bounded(0.0, 1e3, " s"), "pulse duration t0 [s]")
     include_weight: bool = _f(False, boolean, "add rho h g to the load (Eq. 16)")
     gravity: float = _f(9.81, real, "gravitational acceleration g [m/s^2]")
 
@@ -329,7 +329,7 @@ class TimeWindow(_Section):
     """
 
     section = "time"
-    end: float = _f(0.01, positive, "end of the observed window [s]")
+    end: float = _f(0.01, bounded(1e-9, 1e3, " s"), "end of the observed window [s]")
     samples: int = _f(4001, integer(2, MAX_SAMPLES), "number of sample times")
 
 

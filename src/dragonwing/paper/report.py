@@ -207,6 +207,25 @@ def _to_html(markdown: str, images: dict[str, bytes]) -> str:
     )
 
 
+def _preflight(cfg: Config, out_dir) -> None:
+    """Refuse, before any work or output, what the reproduction cannot do."""
+    from ..lift import compute_lift as _lift
+
+    if str(out_dir).strip() == "":
+        raise ParameterError("--out", str(out_dir), "a folder name")
+    if cfg.load.include_weight:
+        raise ParameterError(
+            "load.include_weight", True, "false for the reproduction (the paper's tables "
+            "exclude the weight; the report shows its effect separately)"
+        )  # fmt: skip
+    if cfg.initial.displacement_amplitude != 0.0:
+        raise ParameterError(
+            "initial.displacement_amplitude", cfg.initial.displacement_amplitude,
+            "0 for the reproduction (the paper sets w_l = 0)",
+        )  # fmt: skip
+    _lift(case(cfg, *next(iter(PAPER_CELLS))))  # the window, readings and basis work
+
+
 def _gravity_evidence(base: Config) -> dict[str, float]:
     """xi of the two cells with equal v_l / p0, without and with the plate weight."""
     out = {}
@@ -246,6 +265,7 @@ def reproduce(
     import os
 
     cfg = Config() if config is None else config
+    _preflight(cfg, out_dir)
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ParameterError("--out", str(out), "a folder (it is an existing file)")
@@ -279,7 +299,8 @@ def reproduce(
     fit = u0_fit.compute(cfg)
     lines = ["form,maxima,u0_m_s,rms_rel_error,max_rel_error"]
     lines += [
-        f"{r.form},{r.maxima},{r.inflow_speed:.6g},{r.rms_rel_error:.6f},{r.max_rel_error:.6f}"
+        f"{r.form},{r.maxima},{_csv(r.inflow_speed)},{_csv(r.rms_rel_error)},"
+        f"{_csv(r.max_rel_error)}"
         for r in fit.rows
     ]
     write("tables/u0_fit.csv", "\n".join(lines) + "\n")
@@ -353,6 +374,11 @@ def reproduce(
     return ReproduceResult(out, tuple(files), summary, seconds)
 
 
+def _csv(x: float) -> str:
+    """A CSV cell: the number, or empty when it does not exist (NaN)."""
+    return f"{x:.6g}" if np.isfinite(x) else ""
+
+
 def _increments(values) -> str:
     """Increments of xi over the distinct v_l / p0 ratios, for the cells in PAPER_CELLS order."""
     xi = dict(zip(PAPER_CELLS, values, strict=True))
@@ -414,19 +440,23 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
               f"{100 * r.rel_error:+.2f} %") for r in t.rows],
         ))  # fmt: skip
         lines += ["", f"![Table {t.number}: paper vs dragonwing](figures/table{t.number}.png)", ""]
-    u0_note = (
-        "the fitted u0 of this reading"
-        if fitted_here
-        else f"u0 = {air.inflow_speed:g} m/s; the fitted u0 of this reading is "
-        f"{mine.inflow_speed:.4g} m/s, with RMS {100 * mine.rms_rel_error:.2f} %"
-    )
+    if not np.isfinite(mine.inflow_speed):
+        u0_note = f"u0 = {air.inflow_speed:g} m/s; xi does not depend on u0 in this reading"
+    elif fitted_here:
+        u0_note = "the fitted u0 of this reading"
+    else:
+        u0_note = (
+            f"u0 = {air.inflow_speed:g} m/s; the fitted u0 of this reading is "
+            f"{mine.inflow_speed:.4g} m/s, with RMS {100 * mine.rms_rel_error:.2f} %"
+        )
+    at_u0 = "its fitted u0" if np.isfinite(mine.inflow_speed) else "any u0"
     lines += [
         f"Largest deviation from the paper: {100 * np.abs(errs).max():.2f} %, RMS over the five "
         f"distinct cells {100 * rms_here:.2f} % ({u0_note}). With the weight term off, xi "
         "depends on r = v_l / p0 alone; the increments of xi between the distinct ratios "
         f"r = 0.002, 0.004, 0.02, 0.04 are {_increments(PAPER_CELLS.values())} in the paper and "
-        f"{_increments(c[3] for c in mine.cells)} in the model (reading `{lift.maxima}` at its "
-        "fitted u0): the shapes of the two curves differ, which one u0 cannot absorb. The "
+        f"{_increments(c[3] for c in mine.cells)} in the model (reading `{lift.maxima}` at "
+        f"{at_u0}): the shapes of the two curves differ, which one u0 cannot absorb. The "
         "paper's 4 printed decimals are not reached by any reading at its fitted u0 (smallest "
         f"RMS {100 * best.rms_rel_error:.2f} %, `{best.form}`/`{best.maxima}`), nor by any "
         "variant of the unstated settings below.",
@@ -461,7 +491,9 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
         _md_table(
             ["form", "maxima reading", "fitted u0 [m/s]", "RMS rel. error", "max rel. error"],
             [
-                (
+                (r.form, r.maxima, "not computable here", "-", "-")
+                if not r.cells
+                else (
                     r.form,
                     r.maxima,
                     "undetermined" if not np.isfinite(r.inflow_speed) else f"{r.inflow_speed:.4f}",
@@ -470,6 +502,12 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
                 )
                 for r in fit.rows
             ],
+        ),
+        "",
+        *(
+            f"`{r.form}` is not computable with this discretisation: {r.note}."
+            for r in fit.rows
+            if not r.cells and r.maxima == fit.rows[0].maxima  # one line per refused form
         ),
         "",
         f"Best: form `{best.form}`, reading `{best.maxima}`, u0 = {best.inflow_speed:.4f} m/s "
@@ -506,8 +544,7 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
         f"{100 * min(r.rms_rel_error for r in sens):.2f} % to "
         f"{100 * max(r.rms_rel_error for r in sens):.2f} % and the fitted u0 from "
         f"{min(r.inflow_speed for r in sens):.4g} to {max(r.inflow_speed for r in sens):.4g} "
-        "m/s: the unstated settings account for part of the misfit, and no variant comes "
-        "near the printed 4 decimals (a misfit of order 1e-4).",
+        "m/s; no variant comes near the printed 4 decimals (a misfit of order 1e-4).",
         "",
         "## Why two cells of Tables 1 and 2 agree to the 4th decimal",
         "",
@@ -539,9 +576,9 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
         f"{100 * (T / s['paper_period_s'] - 1):+.1f} % from the paper's; 0.001273 s is "
         f"{s['claim_t0_over_model_T']:.4f} of the model's T.",
         "",
-        f"- The maximum tip deflection grows with t0 until t0 = {s['phase_one_peak_over_T']:.3f} "
-        f"T ({1e3 * s['phase_one_peak_s']:.3f} ms), the time of the Phase I peak, and stays "
-        f"within 1 % of its long-pulse value for t0 >= "
+        f"- The maximum tip deflection grows with t0 up to about the time of the Phase I peak, "
+        f"t0 = {s['phase_one_peak_over_T']:.3f} T ({1e3 * s['phase_one_peak_s']:.3f} ms), and "
+        f"stays within 1 % of its long-pulse value for every t0 >= "
         f"{s['displacement_saturates_at_t0_over_T']:.3f} T.",
         f"- Over the first period of t0, max L(t) (Eq. 31) is largest at t0 = "
         f"{s['lift_first_peaks_at_t0_over_T']:.3f} T and xi at "
@@ -577,22 +614,25 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
         "",
         "The peaks of L(t) in Figs. 9, 12 and 15 contain the added-mass term "
         "(pi/4) rho0 b^2 int d^2w/dt^2 dx, which the highest modes of the truncation dominate "
-        "and which jumps when the load is released: the peak values of L(t) depend on the "
-        "number of terms (by several per cent between 10 x 10 and 30 x 16), unlike xi.",
+        "and which jumps when the load is released: the peak values of L(t) are not converged "
+        "in the number of terms. xi (Eq. 30) contains no acceleration.",
         "",
     ]
     for n, modname in FIGURES.items():
         lines += [f"![Fig. {n}](figures/{modname}.png)", ""]
-    forms_text = (
-        f"the u0 fit prefers `{form_order[0].form}` "
-        f"({100 * form_order[0].rms_rel_error:.2f} % against "
-        f"{100 * form_order[-1].rms_rel_error:.2f} %)"
+    forms_text = "best misfit per form: " + ", ".join(
+        f"`{r.form}` {100 * r.rms_rel_error:.2f} %" for r in form_order
     )
     lines += [
         "## Open points of the paper and the decisions taken",
         "",
         "- **u0** (never given): fitted to Tables 1-2, see the u0 study; this run "
-        f"{air.inflow_speed:g} m/s.",
+        f"{air.inflow_speed:g} m/s"
+        + (
+            f" (the fit for this run's form and reading gives {mine.inflow_speed:.4g} m/s)."
+            if np.isfinite(mine.inflow_speed) and not fitted_here
+            else "."
+        ),
         "- **Delta t** (never given): cancels in xi; sets L_s and L_m. This run "
         f"{air.averaging_time:g} s (the default, 2 ms, is about half the first period: the "
         "time from rest to the first maximum under a step load).",

@@ -22,8 +22,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..lift import MAXIMA, LiftResult, compute_lift, lift_ratio
-from ..params import FORM_CHOICES, Config
+from ..params import FORM_CHOICES, MAX_SAMPLES, Config
 from . import PAPER_CELLS, case
 
 __all__ = ["FitRow", "SensitivityRow", "U0Fit", "compute", "plot", "sensitivity"]
@@ -42,6 +43,9 @@ class FitRow:
     rms_rel_error, max_rel_error : float
         Over the distinct cells [-].
     cells : tuple of (p0, v_l, xi_paper, xi_model)
+        Empty when the form could not be computed.
+    note : str
+        Why the row is empty, if it is.
     """
 
     form: str
@@ -50,6 +54,7 @@ class FitRow:
     rms_rel_error: float
     max_rel_error: float
     cells: tuple[tuple[float, float, float, float], ...]
+    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -61,7 +66,7 @@ class U0Fit:
 
     @property
     def best(self) -> FitRow:
-        fitted = [r for r in self.rows if np.isfinite(r.inflow_speed)]
+        fitted = [r for r in self.rows if np.isfinite(r.inflow_speed) and r.cells]
         return min(fitted, key=lambda r: r.rms_rel_error)
 
     def row(self, form: str, maxima: str) -> FitRow:
@@ -144,7 +149,7 @@ class SensitivityRow:
 
 
 def sensitivity(base: Config | None = None, t0_fractions=None) -> tuple[SensitivityRow, ...]:
-    """Refit u0 (``integral`` reading) with the window, the basis or t0 changed.
+    """Refit u0 (``integral`` reading) with the window, the basis or t0 changed, one at a time.
 
     Uses the exact linear sweep (:func:`dragonwing.sweep.lift_ratio_sweep`), which for the
     ``integral`` reading returns A and B of xi = A + B / u0 directly.
@@ -157,7 +162,6 @@ def sensitivity(base: Config | None = None, t0_fractions=None) -> tuple[Sensitiv
         t0 / T values scanned for the best pulse duration (default 0.25 to 2 by 0.025).
     """
     from ..model import build_modes
-    from ..params import Discretisation
     from ..sweep import lift_ratio_sweep
 
     base = Config() if base is None else base
@@ -177,19 +181,26 @@ def sensitivity(base: Config | None = None, t0_fractions=None) -> tuple[Sensitiv
         return out
 
     rows = []
-    step = max(base.load.duration, base.time.end)
-    rows.append(SensitivityRow("as configured", *fit(base, [base.load.duration])[0]))
-    for end in (0.005, 0.02):
-        samples = int(base.time.samples * end / base.time.end)
+    t0 = base.load.duration
+    step = t0 >= base.time.end
+    rows.append(SensitivityRow("as configured (`integral` reading)", *fit(base, [t0])[0]))
+    for end in (0.5 * base.time.end, 2.0 * base.time.end):
+        samples = min(int(base.time.samples * end / base.time.end), MAX_SAMPLES)
         cfg = replace(base, time=replace(base.time, end=end, samples=samples))
-        rows.append(SensitivityRow(f"window {1e3 * end:g} ms, step load", *fit(cfg, [end])[0]))
-    leg = replace(base, discretisation=Discretisation(nx=20, ny=12, basis="legendre"))
-    rows.append(SensitivityRow("Legendre 20 x 12 terms (converged)", *fit(leg, [step])[0]))
+        # a step load stays a step load over the longer window; any other t0 is kept
+        d = max(t0, end) if step else t0
+        label = f"window {1e3 * end:g} ms" + (" (step load kept)" if step else "")
+        rows.append(SensitivityRow(label, *fit(cfg, [d])[0]))
+    leg = replace(base, discretisation=replace(base.discretisation, nx=20, ny=12, basis="legendre"))
+    try:
+        rows.append(SensitivityRow("Legendre 20 x 12 terms (converged)", *fit(leg, [t0])[0]))
+    except ParameterError:  # e.g. galerkin with the Legendre basis: not computable
+        pass
     T = float(build_modes(base.plate, base.discretisation).periods_s[0])
     fr = np.arange(0.25, 2.0001, 0.025) if t0_fractions is None else np.asarray(t0_fractions)
     scan = fit(base, fr * T)
     k = int(np.argmin([r[1] for r in scan]))
-    rows.append(SensitivityRow(f"t0 = {fr[k]:.2f} T, fitted together with u0", *scan[k]))
+    rows.append(SensitivityRow(f"t0 = {fr[k]:.3g} T, fitted together with u0", *scan[k]))
     return tuple(rows)
 
 
@@ -206,7 +217,12 @@ def compute(base: Config | None = None, forms=FORM_CHOICES, maxima=tuple(MAXIMA)
     b = base.plate.width
     for form in forms:
         cfg_form = replace(base, discretisation=replace(base.discretisation, form=form))
-        results = {key: compute_lift(case(cfg_form, *key)) for key in PAPER_CELLS}
+        try:
+            results = {key: compute_lift(case(cfg_form, *key)) for key in PAPER_CELLS}
+        except ParameterError as exc:  # e.g. the Galerkin pencil refused for this basis
+            nan = float("nan")
+            rows += [FitRow(form, reading, nan, nan, nan, (), str(exc)) for reading in maxima]
+            continue
         for reading in maxima:
             u0 = fit_cells(results, b, reading)
             u_eval = u0 if np.isfinite(u0) else 1.0
@@ -243,7 +259,7 @@ def plot(fit: U0Fit, ax=None):
     xpos = np.arange(len(labels))
     ax.plot(xpos, list(PAPER_CELLS.values()), "ks", ms=8, label="paper", zorder=5)
     for r in fit.rows:
-        if not np.isfinite(r.inflow_speed) and r.maxima != "displacement":
+        if not r.cells or (not np.isfinite(r.inflow_speed) and r.maxima != "displacement"):
             continue
         u = "" if not np.isfinite(r.inflow_speed) else f", u0={r.inflow_speed:.3g} m/s"
         ax.plot(xpos, [c[3] for c in r.cells], marker="o", lw=1, label=f"{r.form}/{r.maxima}{u}")
