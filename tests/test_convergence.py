@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
+from _reference import FREQUENCIES_HZ, TIP_DEFLECTION_M
 from dragonwing import ParameterError, Plate
 from dragonwing.convergence import (
     DEFAULT_TERM_COUNTS,
@@ -25,17 +26,10 @@ from dragonwing.convergence import (
 
 SMALL = ((4, 4), (6, 6), (8, 8), (10, 10))
 
-#: Converged paper-plate values (see tests/test_legendre.py): f1..f6 [Hz], tip [m] at q0 = 1 Pa.
+#: Converged paper-plate values (see tests/_reference.py): f1..f6 [Hz], tip [m] at q0 = 1 Pa.
 CONVERGED = {
-    "frequencies_hz": [
-        232.90047235,
-        1455.87606936,
-        1586.60235262,
-        4089.43434207,
-        4947.57383906,
-        8044.87617735,
-    ],
-    "tip_deflection": 8.8447252724e-07,
+    "frequencies_hz": list(FREQUENCIES_HZ),
+    "tip_deflection": TIP_DEFLECTION_M,
     "label": "legendre 60x60",
 }
 

@@ -29,6 +29,7 @@ from hypothesis import strategies as st
 from numpy.polynomial import Polynomial
 from scipy.special import eval_jacobi, eval_legendre, jacobi
 
+from _reference import FREQUENCIES_HZ, TIP_DEFLECTION_M
 from dragonwing import Config, Discretisation, Load, ParameterError, Plate
 from dragonwing.assembly import assemble, gauss_rule
 from dragonwing.basis import BASES, TensorBasis, make_basis
@@ -45,17 +46,7 @@ from dragonwing.static import solve_static
 L, B = 0.030, 0.009
 
 #: Converged f1..f6 [Hz] and tip deflection [m] under q0 = 1 Pa (see the module docstring).
-CONVERGED = np.array(
-    [
-        232.90047235,
-        1455.87606936,
-        1586.60235262,
-        4089.43434207,
-        4947.57383906,
-        8044.87617735,
-        8.8447252724e-07,
-    ]
-)
+CONVERGED = np.array([*FREQUENCIES_HZ, TIP_DEFLECTION_M])
 NAMES = ("f1", "f2", "f3", "f4", "f5", "f6", "tip")
 
 
