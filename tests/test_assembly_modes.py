@@ -153,3 +153,15 @@ def test_paper_plate_pins(plate):
     assert 0.97 < m.frequencies_hz[0] / 239.852 < 1.0
     s = static_solution(Config(load=Load(pressure=1.0)))
     assert s.tip_deflection == pytest.approx(8.757326e-07, rel=1e-6)
+
+
+@pytest.mark.parametrize("basis", ["beam", "legendre"])
+def test_frequencies_only_path_equals_full_modes(plate, basis):
+    """natural_frequencies (eigenvalues per parity block) agrees with solve_modes."""
+    from dragonwing.modes import natural_frequencies
+
+    system = build_system(plate, disc(nx=12, ny=8, basis=basis))
+    full = build_modes(plate, disc(nx=12, ny=8, basis=basis))
+    f, kinds = natural_frequencies(system, 6)
+    np.testing.assert_allclose(f, full.frequencies_hz[:6], rtol=1e-10)
+    assert kinds == full.kinds[:6]

@@ -79,13 +79,6 @@ def bounded(lo: float, hi: float, unit: str = "") -> Check:
     return check
 
 
-def nonnegative(name: str, value: Any) -> float:
-    value = _real(name, value)
-    if value < 0.0:
-        raise ParameterError(name, value, ">= 0")
-    return value
-
-
 def real(name: str, value: Any) -> float:
     return _real(name, value)
 
