@@ -27,7 +27,15 @@ load average (``os.getloadavg``) before and after. The ratios are of this one ru
 
 ``--flapping`` runs instead ``dw.flap`` with the lattice (the cases of
 benchmarks/flapping_uvlm.py, elastic, the default mesh, 3 cycles) with each kernel and
-``"auto"``, one run each, and writes ``benchmarks/uvlm_flapping.json``.
+``"auto"``, one run each, and writes ``benchmarks/uvlm_flapping.json``; with
+``--no-rigid-reference`` the elastic wing alone (``flapping.rigid_reference = false``).
+
+``--calls`` times instead one call of each kernel by its size (48 points, the default
+wing's collocation points, x 20 .. 20 000 segments; ``induced_velocity`` and
+``unit_velocities``; best CPU of ``--repeats`` rounds of many calls) and numba's one-off
+costs in a new process (Python with the lattice, + ``import numba``, + the compiled
+kernel loaded from its cache): the measurement behind ``biot_savart.NUMBA_RUN_PAIRS``;
+writes ``benchmarks/uvlm_calls.json``.
 """
 
 from __future__ import annotations
@@ -212,15 +220,60 @@ def wagner_trend(ars, nc: int = 4) -> dict:
     return out
 
 
-def flapping() -> dict:
-    """``dw.flap`` (elastic, with the rigid wing beside it) in forward flight and hovering,
-    with the numpy and numba kernels and the default ``"auto"``: CPU and wall [s]."""
+def call_sizes(repeats: int, tiny: bool) -> dict:
+    """One call of each kernel by its size, CPU [s per call] and ns per pair, and the
+    ratio; 48 points (the default 4 x 12 wing's collocation points) x ns segments."""
+    rng = np.random.default_rng(1)
+    counts = (20, 200) if tiny else (20, 60, 200, 600, 2000, 6000, 20000)
+    out = {}
+    for n_s in counts:
+        p = rng.normal(size=(48, 3))
+        a = rng.normal(size=(n_s, 3))
+        b = a + 0.1 * rng.normal(size=(n_s, 3))
+        g = rng.normal(size=n_s)
+        n = max(1, int(2e6 // (48 * n_s)))  # calls per round: about 2e6 pairs
+        row = {"pairs": 48 * n_s, "calls_per_round": n}
+        calls = {
+            "induced_velocity": lambda p=p, a=a, b=b, g=g: bs.induced_velocity(p, a, b, g, 0.01),
+            "unit_velocities": lambda p=p, a=a, b=b: bs.unit_velocities(p, a, b, 0.01),
+        }
+        for label, call in calls.items():
+            r = {}
+            for name in ("numpy", "numba"):
+                bs.set_kernel(name)
+                best = timed(lambda call=call, n=n: [call() for _ in range(n)], repeats)
+                r[name] = {"cpu_s_per_call": best["cpu_s"] / n,
+                           "ns_per_pair_cpu": best["cpu_s"] / n / (48 * n_s) * 1e9}  # fmt: skip
+            bs.set_kernel("auto")
+            r["cpu_ratio"] = r["numpy"]["cpu_s_per_call"] / r["numba"]["cpu_s_per_call"]
+            row[label] = r
+        out[f"48 x {n_s}"] = row
+    return out
+
+
+def one_off(repeats: int) -> dict:
+    """New processes: Python with the lattice imported, then + numba imported, then + the
+    kernel compiled (loaded from its on-disk cache): best CPU and wall of each [s]."""
+    py = sys.executable
+    base = "from dragonwing.aero.uvlm import biot_savart as b"
+    return {
+        "python_lattice": _subprocess([py, "-c", base], repeats),
+        "import_numba": _subprocess([py, "-c", base + "; import numba"], repeats),
+        "numba_kernel_loaded": _subprocess([py, "-c", base + "; b.set_kernel('numba')"], repeats),
+    }
+
+
+def flapping(rigid_reference: bool = True) -> dict:
+    """``dw.flap`` (elastic, with the rigid wing beside it unless ``rigid_reference`` is
+    false) in forward flight and hovering, with the numpy and numba kernels and the
+    default ``"auto"``: CPU and wall [s]."""
     import warnings
 
+    fl = {"rigid": False, "rigid_reference": rigid_reference}
     cases = {
-        "forward": {"flapping": {"forward_flight": True, "rigid": False},
+        "forward": {"flapping": {**fl, "forward_flight": True},
                     "air": {"inflow_speed": 2.0, "model": "uvlm"}},
-        "hover": {"flapping": {"rigid": False}, "uvlm": {"wake": "free", "core_radius": 0.1},
+        "hover": {"flapping": fl, "uvlm": {"wake": "free", "core_radius": 0.1},
                   "air": {"model": "uvlm"}},
     }  # fmt: skip
     out = {}
@@ -249,14 +302,33 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--no-write", action="store_true", help="do not write benchmarks/uvlm.json")
     ap.add_argument("--flapping", action="store_true", help="only dw.flap by kernel")
+    ap.add_argument("--no-rigid-reference", action="store_true",
+                    help="with --flapping: the elastic wing alone (flapping.rigid_reference "
+                    "= false; writes benchmarks/uvlm_flapping_elastic.json)")  # fmt: skip
+    ap.add_argument("--calls", action="store_true",
+                    help="only one call of each kernel by its size, and numba's one-off "
+                    "costs in a new process (benchmarks/uvlm_calls.json)")  # fmt: skip
     args = ap.parse_args()
     if args.flapping:
         bs.set_kernel("numba")  # compile or load before any timing
-        res = {"load_average_before": list(os.getloadavg()), "flapping": flapping(),
+        res = {"load_average_before": list(os.getloadavg()),
+               "rigid_reference": not args.no_rigid_reference,
+               "flapping": flapping(not args.no_rigid_reference),
                "load_average_after": list(os.getloadavg())}  # fmt: skip
         print(json.dumps(res, indent=1))
+        name = "uvlm_flapping_elastic.json" if args.no_rigid_reference else "uvlm_flapping.json"
         if not args.no_write:
-            Path(__file__).with_name("uvlm_flapping.json").write_text(json.dumps(res, indent=2))
+            Path(__file__).with_name(name).write_text(json.dumps(res, indent=2) + "\n")
+        return
+    if args.calls:
+        bs.set_kernel("numba")  # compile or load before any timing
+        res = {"load_average_before": list(os.getloadavg()),
+               "calls": call_sizes(args.repeats, args.tiny),
+               "one_off": one_off(1 if args.tiny else args.repeats),
+               "load_average_after": list(os.getloadavg())}  # fmt: skip
+        print(json.dumps(res, indent=1))
+        if not (args.tiny or args.no_write):
+            Path(__file__).with_name("uvlm_calls.json").write_text(json.dumps(res, indent=2) + "\n")
         return
     rep = 1 if args.tiny else args.repeats
     res = {"load_average_before": list(os.getloadavg()), "cpus": os.cpu_count()}

@@ -29,6 +29,8 @@ FLAP_FLAGS: dict[str, tuple[str, type, tuple[str, str], str]] = {
     "fl_root_offset": ("--root-offset", float, ("flapping", "root_offset"),
                        "stroke axis to wing root [m]"),
     "fl_rigid": ("--rigid", _bool, ("flapping", "rigid"), "rigid wing (true/false)"),
+    "fl_rigid_reference": ("--rigid-reference", _bool, ("flapping", "rigid_reference"),
+                           "also the rigid wing beside the elastic one (true/false)"),
     "fl_rotating": ("--rotating-frame-terms", _bool, ("flapping", "rotating_frame_terms"),
                     "centrifugal softening and spin stiffening (true/false)"),
     "fl_forward": ("--forward-flight", _bool, ("flapping", "forward_flight"),

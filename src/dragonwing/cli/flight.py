@@ -70,7 +70,8 @@ def _plot(res, path: str, fmt: str) -> None:
             a1.set_ylabel("tip deflection w(l, mid-chord) [mm]")
             a1.legend()
             a2.plot(phase, res.lift * 1e3, label="flexible")
-            a2.plot(phase, res.lift_rigid * 1e3, "--", label="rigid")
+            if res.lift_rigid is not None:  # None: flapping.rigid_reference = false
+                a2.plot(phase, res.lift_rigid * 1e3, "--", label="rigid")
             a2.set_ylabel("lift [mN]")
             a2.set_xlabel("t f [-]")
             a2.legend()
@@ -102,6 +103,11 @@ def _list_presets() -> tuple[dict, str]:
     return {"kinematics_presets": data}, "\n".join(lines)
 
 
+def _r(value) -> str:
+    """A rigid wing's number, or why there is none (``flapping.rigid_reference = false``)."""
+    return "not run (rigid_reference = false)" if value is None else f"{value:.6g}"
+
+
 def cmd_flap(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
     from ..api import flap
 
@@ -124,11 +130,10 @@ def cmd_flap(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
         ("max tip deflection [m] (air | vacuum)",
          f"{s['max_tip_deflection']:.6g} | {s['max_tip_deflection_vacuum']:.6g}"),
         ("max tip twist [deg]", s["max_tip_twist_deg"]),
-        ("mean lift [N] (flexible | rigid)",
-         f"{s['mean_lift']:.6g} | {s['mean_lift_rigid']:.6g}"),
+        ("mean lift [N] (flexible | rigid)", f"{s['mean_lift']:.6g} | {_r(s['mean_lift_rigid'])}"),
         ("peak lift [N]", s["peak_lift"]),
         ("mean thrust [N] (flexible | rigid)",
-         f"{s['mean_thrust']:.6g} | {s['mean_thrust_rigid']:.6g}"),
+         f"{s['mean_thrust']:.6g} | {_r(s['mean_thrust_rigid'])}"),
         ("mean aerodynamic power [W]", s["mean_aerodynamic_power"]),
         ("peak inertial power [W]", s["peak_inertial_power"]),
         ("power of the loads on the deflection [W] (inertial | air)",

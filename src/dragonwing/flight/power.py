@@ -136,7 +136,8 @@ def cycle_summary(lift, thrust, lift_rigid, thrust_rigid, p_air, p_in, energy) -
     Parameters
     ----------
     lift, thrust, lift_rigid, thrust_rigid : ndarray, shape (nt,)
-        Over the cycle, of the elastic and of the rigid wing [N].
+        Over the cycle, of the elastic and of the rigid wing [N]; the rigid wing's None
+        when it was not run (``flapping.rigid_reference = false``: its means None).
     p_air, p_in : ndarray, shape (nt,)
         The aerodynamic and the inertial power [W].
     energy : dict
@@ -154,8 +155,8 @@ def cycle_summary(lift, thrust, lift_rigid, thrust_rigid, p_air, p_in, energy) -
         "mean_lift": float(lift.mean()),
         "peak_lift": float(lift.max()),
         "mean_thrust": float(thrust.mean()),
-        "mean_lift_rigid": float(lift_rigid.mean()),
-        "mean_thrust_rigid": float(thrust_rigid.mean()),
+        "mean_lift_rigid": None if lift_rigid is None else float(lift_rigid.mean()),
+        "mean_thrust_rigid": None if thrust_rigid is None else float(thrust_rigid.mean()),
         "mean_aerodynamic_power": float(p_air.mean()),
         "peak_aerodynamic_power": float(p_air.max()),
         "peak_inertial_power": float(np.abs(p_in).max()),

@@ -152,8 +152,12 @@ class FlapResult:
         w [m] and dw/dy [rad] at the tip mid-chord, relative to the rigid wing.
     tip_deflection_vacuum : ndarray, shape (n_t,)
         The same kinematics without air [m].
-    lift, thrust, lift_rigid, thrust_rigid : ndarray, shape (n_t,)
-        Air force components [N] of the flexible and the rigid wing.
+    lift, thrust : ndarray, shape (n_t,)
+        Air force components [N] of the flexible wing.
+    lift_rigid, thrust_rigid : ndarray, shape (n_t,), or None
+        The same of the rigid wing in the same air; None when it was not run
+        (``flapping.rigid_reference = false``; the summary's ``mean_lift_rigid``,
+        ``mean_thrust_rigid`` and ``cycle_mean_lift_rigid`` are then None too).
     aerodynamic_power, inertial_power : ndarray, shape (n_t,)
         Power given to the air and the rate of the rigid wing's kinetic energy [W].
     drive_power : ndarray, shape (n_t,)
@@ -176,8 +180,8 @@ class FlapResult:
     tip_deflection_vacuum: np.ndarray
     lift: np.ndarray
     thrust: np.ndarray
-    lift_rigid: np.ndarray
-    thrust_rigid: np.ndarray
+    lift_rigid: np.ndarray | None
+    thrust_rigid: np.ndarray | None
     aerodynamic_power: np.ndarray
     inertial_power: np.ndarray
     summary: dict[str, Any]
@@ -348,10 +352,13 @@ def flap_solution(config: Config, wake_frames: int | None = None) -> FlapResult:
     zeros = np.zeros(nt)
     if air is not None:
         ev = air.evaluate(t, rate, accel, state.eta, state.eta_dot, state.eta_ddot)
-        z = np.zeros_like(state.eta)
-        ev_rigid = air.evaluate(t, rate, accel, z, z, z)
         lift, thrust = ev["force"] @ lift_dir, ev["force"] @ thrust_dir
-        lift_r, thrust_r = ev_rigid["force"] @ lift_dir, ev_rigid["force"] @ thrust_dir
+        if fl.rigid or fl.rigid_reference:  # the rigid wing beside (None: not run)
+            z = np.zeros_like(state.eta)
+            ev_rigid = air.evaluate(t, rate, accel, z, z, z)
+            lift_r, thrust_r = ev_rigid["force"] @ lift_dir, ev_rigid["force"] @ thrust_dir
+        else:
+            lift_r = thrust_r = None
         p_air = ev["power"]
     else:
         lift = thrust = lift_r = thrust_r = p_air = zeros

@@ -52,6 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from ..aero.uvlm.biot_savart import run_kernel
 from ..aero.uvlm.solver import Stepper
 from ..errors import ParameterError
 from ..params import MAX_WAKE_STRETCH
@@ -59,7 +60,7 @@ from .kinematics import Kinematics
 from .lattice import MAX_WAKE_FRAMES, FlapLattice, WakeSnapshot, wake_steps
 from .wing import WingQuadrature
 
-__all__ = ["MAX_COUPLING_ITERATIONS", "UvlmMarch", "march"]
+__all__ = ["MAX_COUPLING_ITERATIONS", "UvlmMarch", "march", "run_pairs"]
 
 #: Most coupling passes of one step before the run is refused.
 MAX_COUPLING_ITERATIONS = 60
@@ -143,6 +144,28 @@ def _centres(grid: np.ndarray) -> np.ndarray:
     return 0.25 * (grid[:-1, :-1] + grid[1:, :-1] + grid[:-1, 1:] + grid[1:, 1:])
 
 
+def run_pairs(nc: int, ns: int, steps: int, wake_rows: int, wake: str, elastic: bool) -> float:
+    """Point-segment pairs of the Biot-Savart calls of a march of ``steps`` steps on an
+    nc x ns lattice (one coupling pass a step: a lower bound for the elastic wing), the
+    estimate by which the march chooses its kernel
+    (:func:`~dragonwing.aero.uvlm.biot_savart.run_kernel`).
+
+    Per step k, with m = min(k, wake_rows) wake rows and S(r) = (r + 1) ns + r (ns + 1)
+    the distinct segments of r rows of rings: the wake at the collocation points, nc ns
+    S(m); the Kutta-Joukowski force at the bound segments' midpoints, S(nc) (S(nc) +
+    S(m)); a deforming wing's influence matrix, nc ns S(nc); a free wake's convection,
+    (m + 1)(ns + 1)(S(nc) + S(m)). Tested against the count of a march."""
+    m = np.minimum(np.arange(int(steps), dtype=float), float(wake_rows))
+    seg_w = np.where(m > 0, (m + 1) * ns + m * (ns + 1), 0.0)
+    seg_b = (nc + 1) * ns + nc * (ns + 1)
+    per = nc * ns * seg_w + seg_b * (seg_b + seg_w)
+    if elastic:
+        per = per + nc * ns * seg_b
+    if wake == "free":
+        per = per + (m + 1) * (ns + 1) * (seg_b + seg_w)
+    return float(per.sum())
+
+
 def march(
     wing: WingQuadrature,
     kin: Kinematics,
@@ -207,7 +230,30 @@ def march(
     keep : sequence of int
         Steps at which the lattice (surface, wake, circulations) is kept in
         ``snapshots``; only those (bounded memory: at most ``MAX_WAKE_FRAMES``).
+
+    Notes
+    -----
+    The Biot-Savart kernel of the whole march is chosen from its size (:func:`run_pairs`,
+    :func:`~dragonwing.aero.uvlm.biot_savart.run_kernel`): under the default ``"auto"``
+    a march of at least ``NUMBA_RUN_PAIRS`` pairs takes numba for every call.
     """
+    nc, ns = (n - 1 for n in np.shape(grid)[:2])
+    pairs = run_pairs(nc, ns, steps, wake_rows, wake, elastic and not frozen)
+    with run_kernel(pairs):
+        return _march(
+            wing, kin, grid, v_inf, density, dt, steps, damping_ratio=damping_ratio,
+            elastic=elastic, rotating_frame_terms=rotating_frame_terms, initial=initial,
+            frozen=frozen, wake_rows=wake_rows, core=core, wake=wake, tolerance=tolerance,
+            panel_chord=panel_chord, key=key, keep=keep,
+        )  # fmt: skip
+
+
+def _march(
+    wing, kin, grid, v_inf, density, dt, steps, *, damping_ratio, elastic,
+    rotating_frame_terms, initial, frozen, wake_rows, core, wake, tolerance, panel_chord,
+    key, keep,
+) -> UvlmMarch:  # fmt: skip
+    """:func:`march`, in the kernel of its run."""
     modes = wing.modes
     system = modes.system
     V = modes.vectors
@@ -434,8 +480,9 @@ def flap_uvlm(
 ) -> dict:
     """``dragonwing flap`` with ``air.model = "uvlm"``: the fields of the
     :class:`~dragonwing.flight.run.FlapResult` of the last of ``uvlm.cycles`` cycles
-    marched from t = 0 (docs/uvlm.md, "Flapping"); the rigid wing beside the elastic one,
-    the vacuum periodic cycle beside both. ``helpers``: run.py's (kinematics keys echoed,
+    marched from t = 0 (docs/uvlm.md, "Flapping"); the rigid wing beside the elastic one
+    (unless ``flapping.rigid_reference`` is false: then its numbers are None), the vacuum
+    periodic cycle beside both. ``helpers``: run.py's (kinematics keys echoed,
     inertial power, band-limited peak). ``wake_frames``: keep the lattice at that many
     evenly spaced steps of the last cycle (:func:`wake_steps`) in ``uvlm.snapshots``."""
     from ..aero.uvlm.cases import mesh
@@ -473,8 +520,13 @@ def flap_uvlm(
               "panel_chord": m.panel_chord, "key": key}  # fmt: skip
     rot, H = fl.rotating_frame_terms, fl.harmonics
     keep = [] if wake_frames is None else [steps - n_c + j for j in wake_steps(wake_frames, n_c)]
-    rigid = march(wing, kin, m.points, u, air.density, dt, steps, elastic=False,
-                  keep=keep if fl.rigid else (), **common)  # fmt: skip
+    # the rigid wing: the run itself (flapping.rigid), or beside the elastic one unless
+    # flapping.rigid_reference = false (then no rigid numbers: None; the elastic march is
+    # independent of it, bit for bit)
+    rigid = None
+    if fl.rigid or fl.rigid_reference:
+        rigid = march(wing, kin, m.points, u, air.density, dt, steps, elastic=False,
+                      keep=keep if fl.rigid else (), **common)  # fmt: skip
     N = modes.angular_frequencies.size
     if fl.rigid:
         flex, vac_eta = rigid, np.zeros((N, 4 * H))
@@ -494,7 +546,9 @@ def flap_uvlm(
     twist = (tip_y @ flex.eta[:, last])[0]
     w_vac = _trig((tip @ vac_eta)[0], kin.omega, t_abs)
     lift, thrust = flex.force[last] @ lift_dir, flex.force[last] @ thrust_dir
-    lift_r, thrust_r = rigid.force[last] @ lift_dir, rigid.force[last] @ thrust_dir
+    lift_r = thrust_r = None
+    if rigid is not None:
+        lift_r, thrust_r = rigid.force[last] @ lift_dir, rigid.force[last] @ thrust_dir
     # the air's power and moment at the panels' centres (those of the modal loads)
     cen = _centres(m.points[..., :2]).reshape(-1, 2)
     phi_c = system.basis.values(cen[:, 0], cen[:, 1]) @ modes.vectors
@@ -546,7 +600,9 @@ def flap_uvlm(
         "mean_thrust_kutta_joukowski": float((flex.force_kj[last] @ thrust_dir).mean()),
         "cycle_mean_lift": [float((flex.force[c] @ lift_dir).mean()) for c in per_cycle],
         "cycle_mean_thrust": [float((flex.force[c] @ thrust_dir).mean()) for c in per_cycle],
-        "cycle_mean_lift_rigid": [float((rigid.force[c] @ lift_dir).mean()) for c in per_cycle],
+        "cycle_mean_lift_rigid": None
+        if rigid is None
+        else [float((rigid.force[c] @ lift_dir).mean()) for c in per_cycle],
         "uvlm": {
             "cycles": cycles,
             "steps_per_cycle": n_c,

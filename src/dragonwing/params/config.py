@@ -203,11 +203,15 @@ def flap_reads(cfg: Config) -> tuple[str, ...]:
     """What the flapping cycle reads: :data:`FLAP_READS`, and with ``air.model = "uvlm"``
     the lattice's keys (but the impact's ``uvlm.modes``); the blade-element strips
     (``flapping.strips``) only where strips are integrated: the quasi-steady air, or the
-    strip added mass without the lattice (which carries its own)."""
+    strip added mass without the lattice (which carries its own); ``flapping.rigid_reference``
+    only where a rigid wing is run beside the elastic one (an elastic wing in air)."""
     air = cfg.air
     reads = (*FLAP_READS, "uvlm", "!uvlm.modes") if air.model == "uvlm" else FLAP_READS
     strips = air.model == "quasi-steady" or (air.model != "uvlm" and air.added_mass == "strip")
-    return reads if strips else (*reads, "!flapping.strips")
+    reads = reads if strips else (*reads, "!flapping.strips")
+    # the rigid wing beside the elastic one: only an elastic wing in air has one
+    beside = not cfg.flapping.rigid and (air.model != "none" or air.added_mass == "strip")
+    return reads if beside else (*reads, "!flapping.rigid_reference")
 
 
 def static_reads(cfg: Config) -> tuple[str, ...]:

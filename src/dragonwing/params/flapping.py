@@ -48,6 +48,13 @@ class Flapping(_Section):
         Stroke axis to wing root [m].
     rigid : bool
         The same kinematics without elasticity.
+    rigid_reference : bool
+        With the elastic wing (``rigid = false``) and air, also the rigid wing in the same
+        air beside it (``mean_lift_rigid``, ``lift_rigid``, ...); false: the elastic wing
+        alone, its numbers unchanged, the rigid ones None (with the vortex lattice this
+        halves the run: the rigid wing is a second march). Read only where a rigid wing is
+        run beside the elastic one (``air.model`` quasi-steady or uvlm, or the strip
+        added mass), refused elsewhere.
     rotating_frame_terms : bool
         Centrifugal softening and spin stiffening on the deflection.
     forward_flight : bool
@@ -97,6 +104,9 @@ class Flapping(_Section):
         KeyDefault(0.0), bounded(0.0, 100.0, " m"), "stroke axis to wing root [m]"
     )
     rigid: bool = _f(False, boolean, "rigid wing (no elasticity)")
+    rigid_reference: bool = _f(
+        True, boolean, "also the rigid wing beside the elastic one (false: skip it)"
+    )
     rotating_frame_terms: bool = _f(True, boolean, "centrifugal softening and spin stiffening")
     forward_flight: bool = _f(False, boolean, "free stream air.inflow_speed (false: hovering)")
     harmonics: int = _f(16, integer(1, 256), "harmonics of the periodic solution")

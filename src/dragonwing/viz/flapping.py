@@ -54,7 +54,8 @@ class FlapFrames:
     tip_path : ndarray, shape (n, 3)
         The rigid tip's leading-edge point over the cycle [m].
     cycle_phase, tip, tip_vacuum, lift, lift_rigid : ndarray, shape (n_t,)
-        The cycle's histories (t f [-], [m], [m], [N], [N]).
+        The cycle's histories (t f [-], [m], [m], [N], [N]); ``lift_rigid`` None when
+        the rigid wing was not run beside the elastic one.
     exaggeration : float
         f: the drawn deflection is f w.
     label : str
@@ -74,7 +75,7 @@ class FlapFrames:
     tip: np.ndarray
     tip_vacuum: np.ndarray
     lift: np.ndarray
-    lift_rigid: np.ndarray
+    lift_rigid: np.ndarray | None
     exaggeration: float
     frequency: float
     label: str
@@ -224,7 +225,8 @@ class _FlapDrawing:
         ax_tip.plot(ph, 1e3 * data.tip_vacuum, "--", label="vacuum")
         ax_tip.set_ylabel("tip w [mm]", fontsize=7)
         ax_lift.plot(ph, 1e3 * data.lift, label="flexible")
-        ax_lift.plot(ph, 1e3 * data.lift_rigid, "--", label="rigid")
+        if data.lift_rigid is not None:  # None: flapping.rigid_reference = false
+            ax_lift.plot(ph, 1e3 * data.lift_rigid, "--", label="rigid")
         ax_lift.set_ylabel("lift [mN]", fontsize=7)
         ax_lift.set_xlabel("t f [-]", fontsize=7)
         self.marks = []

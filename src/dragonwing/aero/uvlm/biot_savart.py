@@ -19,13 +19,19 @@ velocity from it (the principal value of a straight filament at its own line).
 Two implementations of the same sums (:func:`set_kernel`): ``numpy``, vectorised over
 blocks of point-segment pairs, the reference and the only one without numba; and
 ``numba`` (the optional ``numba`` extra, ``_numba_kernel.py``), one compiled loop over
-the pairs, taken by the default ``"auto"`` for the calls large enough for its start-up
-cost to pay (:data:`NUMBA_MIN_PAIRS`). They agree to 1e-13 of the largest
+the pairs, taken by the default ``"auto"`` where its start-up cost pays: for every call
+of a run that declares itself large enough (:func:`run_kernel`, :data:`NUMBA_RUN_PAIRS`;
+the flapping march), else for a call large enough (:data:`NUMBA_MIN_PAIRS`). The choice
+depends on the call and on the run it belongs to, never on what the process computed
+before: the same run gives the same bits every time. They agree to 1e-13 of the largest
 velocity (tests/test_uvlm_kernel.py); the numba one is several times faster per call
 (``python benchmarks/uvlm.py``, docs/uvlm.md "Speed").
 """
 
 from __future__ import annotations
+
+import contextlib
+import contextvars
 
 import numpy as np
 
@@ -35,9 +41,11 @@ __all__ = [
     "BLOCK",
     "KERNELS",
     "NUMBA_MIN_PAIRS",
+    "NUMBA_RUN_PAIRS",
     "SINGULAR",
     "get_kernel",
     "induced_velocity",
+    "run_kernel",
     "set_kernel",
     "unit_velocities",
 ]
@@ -49,15 +57,24 @@ BLOCK = 1 << 14
 _FOUR_PI = 4.0 * np.pi
 #: The implementations of the sums (:func:`set_kernel`).
 KERNELS = ("auto", "numpy", "numba")
-#: Fewest point-segment pairs of one call for which ``"auto"`` uses numba (2e5: 0.02 s of
-#: the numpy kernel). Importing numba and loading the compiled kernel from its cache costs
-#: a new process 0.9 s of CPU (benchmarks/uvlm.py), so small runs (a default ``dragonwing
-#: aero``, the tests) never pay it, and a run with calls this large (a long, fine or free
-#: wake, a flapping cycle) pays it once and runs them about 9 x faster. The choice depends
-#: on the call alone, never on what the process computed before: the same call gives the
+#: Fewest point-segment pairs of one call for which ``"auto"`` uses numba outside a large
+#: run (:func:`run_kernel`): 1e6 (0.05 s of the numpy kernel). Importing numba and loading
+#: the compiled kernel from its cache costs a new process 1.0 s of CPU and saves 35-50 ns
+#: a pair on calls of 3e4-1e6 pairs (benchmarks/uvlm_calls.json), so a call pays its share
+#: of that only in a run of many such calls: the fixed wing, its free wake and the impact
+#: (largest calls 1.1e5, 5.7e5, 2.6e5) stay on numpy and never pay it (2e5 before, for
+#: the flapping march, which now chooses by its run). The choice depends on the call (and
+#: its run) alone, never on what the process computed before: the same call gives the
 #: same bits every time (docs/uvlm.md, "Speed").
-NUMBA_MIN_PAIRS = 200_000
+NUMBA_MIN_PAIRS = 1_000_000
+#: Fewest point-segment pairs of a whole run (the caller's estimate, :func:`run_kernel`)
+#: for which ``"auto"`` uses numba for every call of the run, the small ones included.
+#: Set from the measurement (docs/uvlm.md, "Speed"): numba's one-off cost in a new process
+#: over the CPU it saves per pair, with a margin.
+NUMBA_RUN_PAIRS = 20_000_000
 _state = {"choice": "auto"}
+#: Whether the run being computed (:func:`run_kernel`) takes numba for every call.
+_RUN_NUMBA = contextvars.ContextVar("dragonwing_uvlm_run_numba", default=False)
 _compiled = None  # the numba module (._numba_kernel) once it is loaded
 
 
@@ -97,13 +114,40 @@ def set_kernel(name: str = "auto") -> str:
     return name
 
 
+@contextlib.contextmanager
+def run_kernel(pairs: float):
+    """Within the block, one run of about ``pairs`` point-segment pairs in all (the
+    caller's estimate, a lower bound): under ``"auto"``, numba for every call of the run
+    when ``pairs >= NUMBA_RUN_PAIRS`` and numba is installed and compiles (loaded now),
+    the rule by call size (:data:`NUMBA_MIN_PAIRS`) otherwise; ``"numpy"`` and
+    ``"numba"`` chosen by :func:`set_kernel` are kept. Yields ``"numba"`` when the run
+    takes numba for every call, else the rule in force (``"auto"``, ``"numpy"``).
+
+    Why a run and not a call: numba pays once per process (its import and the kernel
+    loaded from its cache) and then about 90 ns per pair on every call, the small ones
+    included; whether that pays is a property of the whole run (its total pairs), which
+    the run knows before its first step. The choice depends on the run alone, so a run
+    repeated in one process gives the same bits (docs/uvlm.md, "Speed")."""
+    use = _state["choice"] == "auto" and pairs >= NUMBA_RUN_PAIRS
+    if use and _load_numba() is not None:
+        _state["choice"] = "numpy"  # not installed or not usable: numpy from now on
+        use = False
+    token = _RUN_NUMBA.set(use)
+    try:
+        yield "numba" if use else _state["choice"]
+    finally:
+        _RUN_NUMBA.reset(token)
+
+
 def get_kernel(pairs: int | None = None) -> str:
-    """The implementation a call of ``pairs`` point-segment pairs uses, ``"numpy"`` or
-    ``"numba"`` (None: the choice of :func:`set_kernel`, ``"auto"`` included); loads
-    nothing."""
+    """The implementation a call of ``pairs`` point-segment pairs uses here (in the run
+    of :func:`run_kernel` if any), ``"numpy"`` or ``"numba"`` (None: the choice of
+    :func:`set_kernel`, ``"auto"`` included); loads nothing."""
     choice = _state["choice"]
     if pairs is None or choice != "auto":
         return choice
+    if _RUN_NUMBA.get():
+        return "numba"
     return "numba" if pairs >= NUMBA_MIN_PAIRS and _compiled is not None else "numpy"
 
 
@@ -111,6 +155,8 @@ def _use_numba(pairs: int) -> bool:
     choice = _state["choice"]
     if choice != "auto":
         return choice == "numba"
+    if _RUN_NUMBA.get():  # a large run (run_kernel): numba is loaded
+        return True
     if pairs < NUMBA_MIN_PAIRS:
         return False
     if _load_numba() is not None:
