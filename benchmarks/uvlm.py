@@ -27,7 +27,9 @@ load average (``os.getloadavg``) before and after. The ratios are of this one ru
 
 ``--flapping`` runs instead ``dw.flap`` with the lattice (the cases of
 benchmarks/flapping_uvlm.py, elastic, the default mesh, 3 cycles) with each kernel and
-``"auto"``, one run each, and writes ``benchmarks/uvlm_flapping.json``; with
+``"auto"``, one run each, then the hovering ``dragonwing flap`` in a new process (the
+default kernel rule, numba's start-up included), and writes
+``benchmarks/uvlm_flapping.json``; with
 ``--no-rigid-reference`` the elastic wing alone (``flapping.rigid_reference = false``).
 
 ``--calls`` times instead one call of each kernel by its size (48 points, the default
@@ -313,8 +315,14 @@ def main() -> None:
         bs.set_kernel("numba")  # compile or load before any timing
         res = {"load_average_before": list(os.getloadavg()),
                "rigid_reference": not args.no_rigid_reference,
-               "flapping": flapping(not args.no_rigid_reference),
-               "load_average_after": list(os.getloadavg())}  # fmt: skip
+               "flapping": flapping(not args.no_rigid_reference)}  # fmt: skip
+        # the hovering case as a user runs it: a new process, the default kernel rule
+        hover = ["flap", "--air-model", "uvlm", "--wake", "free", "--core-radius", "0.1", "--json"]
+        if args.no_rigid_reference:
+            hover += ["--rigid-reference", "false"]
+        main_ = "import sys; from dragonwing.cli import main; sys.exit(main(sys.argv[1:]))"
+        res["hover_cli_new_process"] = _subprocess([sys.executable, "-c", main_, *hover], 1)
+        res["load_average_after"] = list(os.getloadavg())
         print(json.dumps(res, indent=1))
         name = "uvlm_flapping_elastic.json" if args.no_rigid_reference else "uvlm_flapping.json"
         if not args.no_write:

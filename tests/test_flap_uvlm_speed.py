@@ -1,6 +1,6 @@
 """Issue 17, speed: the switch that skips the rigid wing beside the elastic one
 (``flapping.rigid_reference``) on every path, and the flapping march's kernel chosen by
-the size of its run (``biot_savart.run_kernel``, ``flight.uvlm.run_pairs``). Small
+the size of its run (``biot_savart.run_kernel``, ``flight.lattice.run_pairs``). Small
 meshes throughout (6 x 4 terms, 2 x 5 panels, 24 steps per cycle)."""
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import pytest
 import dragonwing as dw
 from dragonwing.aero.uvlm import biot_savart as bs
 from dragonwing.errors import ParameterError
+from dragonwing.flight import lattice as flight_lattice
 from dragonwing.flight import uvlm as flight_uvlm
 from dragonwing.params import Config
 
@@ -156,7 +157,7 @@ def test_run_pairs_counts_the_march_calls(monkeypatch):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", dw.ValidityWarning)
             dw.flap(free, {"flapping": {"rigid": not elastic}})
-        est = flight_uvlm.run_pairs(2, 5, 48, cfg.uvlm.wake_rows, "free", elastic)
+        est = flight_lattice.run_pairs(2, 5, 48, cfg.uvlm.wake_rows, "free", elastic)
         ratio = sum(counted) / est
         assert (0.95 <= ratio <= 1.05) if not elastic else 1.0 <= ratio <= 3.0, ratio
 
@@ -184,8 +185,8 @@ def test_run_kernel_rule_and_default_cases(monkeypatch):
     nc, ns = cfg.uvlm.chordwise_panels, cfg.uvlm.spanwise_panels
     for wake in ("free", "prescribed"):  # hovering, forward flight
         for elastic in (False, True):
-            assert flight_uvlm.run_pairs(nc, ns, n, rows, wake, elastic) >= bs.NUMBA_RUN_PAIRS
-    assert flight_uvlm.run_pairs(2, 5, 48, rows, "free", True) < bs.NUMBA_RUN_PAIRS / 4
+            assert flight_lattice.run_pairs(nc, ns, n, rows, wake, elastic) >= bs.NUMBA_RUN_PAIRS
+    assert flight_lattice.run_pairs(2, 5, 48, rows, "free", True) < bs.NUMBA_RUN_PAIRS / 4
 
 
 def test_numba_run_equals_numpy_run_of_a_flap_march():

@@ -1,7 +1,8 @@
 """The flapping lattice's outputs kept beside the cycle (``FlapResult.uvlm``): its
 histories, pressure and final wake (:class:`FlapLattice`, exported by
 ``FlapResult.to_xarray``) and the wake at the animation's steps (:class:`WakeSnapshot`,
-``dw.flap(..., wake_frames=n)``; docs/uvlm.md, "Pictures and files")."""
+``dw.flap(..., wake_frames=n)``; docs/uvlm.md, "Pictures and files"); the march's
+time step (:func:`steps_per_cycle`) and the size of its run (:func:`run_pairs`)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,14 @@ import numpy as np
 from ..errors import ParameterError
 from ..params import integer
 
-__all__ = ["MAX_WAKE_FRAMES", "FlapLattice", "WakeSnapshot", "wake_steps"]
+__all__ = [
+    "MAX_WAKE_FRAMES",
+    "FlapLattice",
+    "WakeSnapshot",
+    "run_pairs",
+    "steps_per_cycle",
+    "wake_steps",
+]
 
 #: Most wake snapshots one run keeps (``wake_frames``: the animation's frames).
 MAX_WAKE_FRAMES = 2000
@@ -116,3 +124,42 @@ def wake_steps(frames, steps_per_cycle: int) -> list[int]:
             "frame per step of the march: the lattice has no state between steps)",
         )  # fmt: skip
     return [round(k * steps_per_cycle / frames) % steps_per_cycle for k in range(frames)]
+
+
+def steps_per_cycle(config, period: float) -> tuple[int, float, tuple]:
+    """(steps per flapping cycle, dt [s], (the key that set them, its value)):
+    ``uvlm.time_step`` when set (a whole fraction of the period 1/f), else
+    ``uvlm.steps_per_cycle``."""
+    u = config.uvlm
+    if u.time_step is None:
+        n = int(u.steps_per_cycle)
+        return n, period / n, ("uvlm.steps_per_cycle", n)
+    n = round(period / u.time_step)
+    if n < 4 or abs(n * u.time_step - period) > 1e-9 * period:
+        raise ParameterError(
+            "uvlm.time_step", u.time_step, f"a whole fraction 1/(f n), n >= 4, of the "
+            f"flapping period {period:.6g} s (or unset: uvlm.steps_per_cycle)",
+        )  # fmt: skip
+    return n, period / n, ("uvlm.time_step", u.time_step)
+
+
+def run_pairs(nc: int, ns: int, steps: int, wake_rows: int, wake: str, elastic: bool) -> float:
+    """Point-segment pairs of the Biot-Savart calls of a march of ``steps`` steps on an
+    nc x ns lattice (one coupling pass a step: a lower bound for the elastic wing), the
+    estimate by which the march chooses its kernel
+    (:func:`~dragonwing.aero.uvlm.biot_savart.run_kernel`).
+
+    Per step k, with m = min(k, wake_rows) wake rows and S(r) = (r + 1) ns + r (ns + 1)
+    the distinct segments of r rows of rings: the wake at the collocation points, nc ns
+    S(m); the Kutta-Joukowski force at the bound segments' midpoints, S(nc) (S(nc) +
+    S(m)); a deforming wing's influence matrix, nc ns S(nc); a free wake's convection,
+    (m + 1)(ns + 1)(S(nc) + S(m)). Tested against the count of a march."""
+    m = np.minimum(np.arange(int(steps), dtype=float), float(wake_rows))
+    seg_w = np.where(m > 0, (m + 1) * ns + m * (ns + 1), 0.0)
+    seg_b = (nc + 1) * ns + nc * (ns + 1)
+    per = nc * ns * seg_w + seg_b * (seg_b + seg_w)
+    if elastic:
+        per = per + nc * ns * seg_b
+    if wake == "free":
+        per = per + (m + 1) * (ns + 1) * (seg_b + seg_w)
+    return float(per.sum())

@@ -57,10 +57,17 @@ from ..aero.uvlm.solver import Stepper
 from ..errors import ParameterError
 from ..params import MAX_WAKE_STRETCH
 from .kinematics import Kinematics
-from .lattice import MAX_WAKE_FRAMES, FlapLattice, WakeSnapshot, wake_steps
+from .lattice import (
+    MAX_WAKE_FRAMES,
+    FlapLattice,
+    WakeSnapshot,
+    run_pairs,
+    steps_per_cycle,
+    wake_steps,
+)
 from .wing import WingQuadrature
 
-__all__ = ["MAX_COUPLING_ITERATIONS", "UvlmMarch", "march", "run_pairs"]
+__all__ = ["MAX_COUPLING_ITERATIONS", "UvlmMarch", "march"]
 
 #: Most coupling passes of one step before the run is refused.
 MAX_COUPLING_ITERATIONS = 60
@@ -144,28 +151,6 @@ def _centres(grid: np.ndarray) -> np.ndarray:
     return 0.25 * (grid[:-1, :-1] + grid[1:, :-1] + grid[:-1, 1:] + grid[1:, 1:])
 
 
-def run_pairs(nc: int, ns: int, steps: int, wake_rows: int, wake: str, elastic: bool) -> float:
-    """Point-segment pairs of the Biot-Savart calls of a march of ``steps`` steps on an
-    nc x ns lattice (one coupling pass a step: a lower bound for the elastic wing), the
-    estimate by which the march chooses its kernel
-    (:func:`~dragonwing.aero.uvlm.biot_savart.run_kernel`).
-
-    Per step k, with m = min(k, wake_rows) wake rows and S(r) = (r + 1) ns + r (ns + 1)
-    the distinct segments of r rows of rings: the wake at the collocation points, nc ns
-    S(m); the Kutta-Joukowski force at the bound segments' midpoints, S(nc) (S(nc) +
-    S(m)); a deforming wing's influence matrix, nc ns S(nc); a free wake's convection,
-    (m + 1)(ns + 1)(S(nc) + S(m)). Tested against the count of a march."""
-    m = np.minimum(np.arange(int(steps), dtype=float), float(wake_rows))
-    seg_w = np.where(m > 0, (m + 1) * ns + m * (ns + 1), 0.0)
-    seg_b = (nc + 1) * ns + nc * (ns + 1)
-    per = nc * ns * seg_w + seg_b * (seg_b + seg_w)
-    if elastic:
-        per = per + nc * ns * seg_b
-    if wake == "free":
-        per = per + (m + 1) * (ns + 1) * (seg_b + seg_w)
-    return float(per.sum())
-
-
 def march(
     wing: WingQuadrature,
     kin: Kinematics,
@@ -231,11 +216,8 @@ def march(
         Steps at which the lattice (surface, wake, circulations) is kept in
         ``snapshots``; only those (bounded memory: at most ``MAX_WAKE_FRAMES``).
 
-    Notes
-    -----
-    The Biot-Savart kernel of the whole march is chosen from its size (:func:`run_pairs`,
-    :func:`~dragonwing.aero.uvlm.biot_savart.run_kernel`): under the default ``"auto"``
-    a march of at least ``NUMBA_RUN_PAIRS`` pairs takes numba for every call.
+    The kernel of the whole march is chosen by its size (:func:`.lattice.run_pairs`,
+    :func:`~dragonwing.aero.uvlm.biot_savart.run_kernel`).
     """
     nc, ns = (n - 1 for n in np.shape(grid)[:2])
     pairs = run_pairs(nc, ns, steps, wake_rows, wake, elastic and not frozen)
@@ -458,23 +440,6 @@ def _trig(samples: np.ndarray, omega: float, t: np.ndarray) -> np.ndarray:
     return np.real(c @ np.exp(1j * omega * np.multiply.outer(np.arange(c.size), t)))
 
 
-def steps_per_cycle(config, period: float) -> tuple[int, float, tuple]:
-    """(steps per flapping cycle, dt [s], (the key that set them, its value)):
-    ``uvlm.time_step`` when set (a whole fraction of the period 1/f), else
-    ``uvlm.steps_per_cycle``."""
-    u = config.uvlm
-    if u.time_step is None:
-        n = int(u.steps_per_cycle)
-        return n, period / n, ("uvlm.steps_per_cycle", n)
-    n = round(period / u.time_step)
-    if n < 4 or abs(n * u.time_step - period) > 1e-9 * period:
-        raise ParameterError(
-            "uvlm.time_step", u.time_step, f"a whole fraction 1/(f n), n >= 4, of the "
-            f"flapping period {period:.6g} s (or unset: uvlm.steps_per_cycle)",
-        )  # fmt: skip
-    return n, period / n, ("uvlm.time_step", u.time_step)
-
-
 def flap_uvlm(
     config, fl, modes, zeta, kin, wing, u, lift_dir, thrust_dir, helpers, wake_frames=None
 ) -> dict:
@@ -520,10 +485,7 @@ def flap_uvlm(
               "panel_chord": m.panel_chord, "key": key}  # fmt: skip
     rot, H = fl.rotating_frame_terms, fl.harmonics
     keep = [] if wake_frames is None else [steps - n_c + j for j in wake_steps(wake_frames, n_c)]
-    # the rigid wing: the run itself (flapping.rigid), or beside the elastic one unless
-    # flapping.rigid_reference = false (then no rigid numbers: None; the elastic march is
-    # independent of it, bit for bit)
-    rigid = None
+    rigid = None  # the run (flapping.rigid) or beside it unless rigid_reference = false
     if fl.rigid or fl.rigid_reference:
         rigid = march(wing, kin, m.points, u, air.density, dt, steps, elastic=False,
                       keep=keep if fl.rigid else (), **common)  # fmt: skip
@@ -546,9 +508,8 @@ def flap_uvlm(
     twist = (tip_y @ flex.eta[:, last])[0]
     w_vac = _trig((tip @ vac_eta)[0], kin.omega, t_abs)
     lift, thrust = flex.force[last] @ lift_dir, flex.force[last] @ thrust_dir
-    lift_r = thrust_r = None
-    if rigid is not None:
-        lift_r, thrust_r = rigid.force[last] @ lift_dir, rigid.force[last] @ thrust_dir
+    f_r = None if rigid is None else rigid.force[last]  # None: rigid_reference = false
+    lift_r, thrust_r = (None, None) if f_r is None else (f_r @ lift_dir, f_r @ thrust_dir)
     # the air's power and moment at the panels' centres (those of the modal loads)
     cen = _centres(m.points[..., :2]).reshape(-1, 2)
     phi_c = system.basis.values(cen[:, 0], cen[:, 1]) @ modes.vectors
