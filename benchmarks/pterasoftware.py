@@ -97,11 +97,16 @@ def _dw_frame(alpha_deg: float):
 
 
 def dw_run(
-    case: dict, core: float = 0.0, kutta_joukowski: bool = False, wake: str = "prescribed"
+    case: dict,
+    core: float = 0.0,
+    kutta_joukowski: bool = False,
+    wake: str = "prescribed",
+    trailing: str = "chord",
 ) -> dict:
     """dragonwing's UVLM on ``case``: the CL history (nt,) of the unsteady Bernoulli panel
     forces, or of the Kutta-Joukowski segment forces plus the unsteady term (PteraSoftware's
-    load model)."""
+    load model); ``trailing``: the latest shed vortex along the chord (dragonwing's
+    default) or on the edge's path relative to the air (``"relative"``, PteraSoftware's)."""
     nc, ns = case["chordwise"], case["spanwise"]
     span = case["aspect_ratio"] * CHORD
     p0 = flat_grid(_Rectangle(span), nc, ns)
@@ -125,7 +130,7 @@ def dw_run(
         vel = np.zeros_like(pts)  # PteraSoftware's kinematics: the backward difference
         vel[1:, ..., 2] = (np.diff(z) / dt)[:, None, None]
     h = simulate(pts, vel, t, v_inf, RHO, wake_rows=nt, core=core, wake=wake,
-                 kutta_joukowski=kutta_joukowski)  # fmt: skip
+                 kutta_joukowski=kutta_joukowski, trailing=trailing)  # fmt: skip
     force = h.force_kj if kutta_joukowski else h.force
     return {"cl": force @ e_l / qs, "times": t}
 

@@ -27,7 +27,7 @@ from ...errors import ParameterError
 __all__ = ["Lattice", "flat_grid", "incidence", "lattice", "ring_corners", "segments"]
 
 
-def ring_corners(points: np.ndarray, trailing_offset: float | None = None) -> np.ndarray:
+def ring_corners(points: np.ndarray, trailing_offset=None) -> np.ndarray:
     """Vortex-ring corners of the grid ``points`` (nc + 1, ns + 1, 3), the same shape: each
     row moved a quarter of its panel chord downstream; the last, the trailing-edge row,
     ``trailing_offset`` [m] beyond the trailing edge along the last panels' chord
@@ -35,13 +35,17 @@ def ring_corners(points: np.ndarray, trailing_offset: float | None = None) -> np
     stream's travel in one step, U dt / 4, where the latest shed vortex lies (Katz &
     Plotkin §13.8 place it at 0.2-0.3 U dt behind the edge; section unverified): with
     U dt = dc it is the same, and a steady solution does not depend on it (the trailing
-    segment and the wake's first cancel)."""
+    segment and the wake's first cancel). An array ``trailing_offset`` of shape
+    (ns + 1, 3) is the trailing row's displacement [m] from the edge's points itself
+    (:func:`~dragonwing.aero.uvlm.solver.simulate`'s ``trailing="relative"``)."""
     p = np.asarray(points, dtype=float)
     r = np.empty_like(p)
     r[:-1] = p[:-1] + 0.25 * (p[1:] - p[:-1])
     d = p[-1] - p[-2]
     if trailing_offset is None:
         r[-1] = p[-1] + 0.25 * d
+    elif np.ndim(trailing_offset) == 2:
+        r[-1] = p[-1] + np.asarray(trailing_offset, dtype=float)
     else:
         r[-1] = p[-1] + trailing_offset * d / np.linalg.norm(d, axis=-1)[..., None]
     return r
@@ -143,15 +147,17 @@ def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return v / n[..., None], n
 
 
-def lattice(points, trailing_offset: float | None = None) -> Lattice:
+def lattice(points, trailing_offset=None) -> Lattice:
     """The :class:`Lattice` of the grid ``points`` (nc + 1, ns + 1, 3) [m], its
     trailing-edge rings ``trailing_offset`` [m] beyond the edge (:func:`ring_corners`)."""
     p = np.asarray(points, dtype=float)
     if p.ndim != 3 or p.shape[2] != 3 or p.shape[0] < 2 or p.shape[1] < 2:
         raise ParameterError("uvlm grid", p.shape, "shape (nc + 1, ns + 1, 3), nc, ns >= 1")
     r = ring_corners(p, trailing_offset)
-    d1 = r[1:, 1:] - r[:-1, :-1]
-    d2 = r[:-1, 1:] - r[1:, :-1]
+    # the normal of the rings along the chord (a displaced trailing row does not tilt it)
+    rn = ring_corners(p) if np.ndim(trailing_offset) == 2 else r
+    d1 = rn[1:, 1:] - rn[:-1, :-1]
+    d2 = rn[:-1, 1:] - rn[1:, :-1]
     normal, _ = _unit(np.cross(d2, d1))
     g1 = p[1:, 1:] - p[:-1, :-1]
     g2 = p[:-1, 1:] - p[1:, :-1]

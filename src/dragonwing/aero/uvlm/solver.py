@@ -61,6 +61,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.linalg as sla
 
+from ...errors import ParameterError
 from .biot_savart import induced_velocity, unit_velocities
 from .geometry import Lattice, incidence, lattice, segments
 
@@ -360,9 +361,11 @@ class Stepper:
         off = self.trailing_offset if trailing_offset is None else trailing_offset
         lat = lattice(points, off)
         last = self._factored
-        if last is None or last[1] != off or not _rigidly_moved(lat.points, last[0]):
+        # a displaced trailing row (an array offset): reused only if the rings moved rigidly
+        key, ref = ("displaced", lat.corners) if np.ndim(off) == 2 else (off, lat.points)
+        if last is None or last[1] != key or not _rigidly_moved(ref, last[0]):
             lu = sla.lu_factor(_influence(lat, self.core, self.E))
-            self._factored = last = (lat.points.copy(), off, lu)
+            self._factored = last = (ref.copy(), key, lu)
         return lat, last[2]
 
     def solve(self, points, velocities, geometry=None, kutta_joukowski=None) -> StepLoads:
@@ -450,6 +453,7 @@ def simulate(
     initial_gamma=None,
     kutta_joukowski: bool = True,
     moment_point=(0.0, 0.0, 0.0),
+    trailing: str = "chord",
 ) -> UvlmHistory:
     """March the UVLM over ``times`` (nt,) [s], equally spaced (a :class:`Stepper`).
 
@@ -480,7 +484,20 @@ def simulate(
     moment_point : array_like, shape (3,)
         Point [m] of the moment history (default the origin of the frame: on the
         dragonwing wing, the root's leading edge).
+    trailing : {"chord", "relative"}
+        Where the trailing row of rings ends, the latest shed vortex: ``"chord"`` (the
+        default) U dt / 4 beyond the edge along the last panels' chord; ``"relative"``
+        at a quarter of the edge's travel relative to the air in the step,
+        (V_inf - v_TE) dt / 4 with v_TE the grid's velocity at the edge, on the path
+        along which the step's wake leaves the edge (PteraSoftware's placement, after
+        T. Lambert's thesis, pp. 37-39, as its source says: unverified). The two differ
+        where the edge moves across the chord (a flapping or heaving wing), by
+        |v_TE| dt / 4: first order in dt, both converge to one limit; in the flapping
+        wing's mean lift their difference grows as the amplitude squared
+        (docs/uvlm_comparison.md, "A rigid flapping wing").
     """
+    if trailing not in ("chord", "relative"):
+        raise ParameterError("trailing", trailing, "chord or relative")
     t = np.asarray(times, dtype=float)
     dt = float(t[1] - t[0]) if t.size > 1 else 0.0
     p_all = np.asarray(points, dtype=float)
@@ -503,7 +520,9 @@ def simulate(
     for k in range(nt):
         p = p_all[k] if moving else p_all
         vg = v_all[k] if v_all.ndim == 4 else v_all
-        if moving or geom is None:
+        if trailing == "relative" and dt > 0:  # the edge's travel relative to the air / 4
+            geom = stepper.geometry(p, 0.25 * dt * (stepper.v_inf - vg[-1]))
+        elif moving or geom is None:
             geom = stepper.geometry(p)
         step = stepper.solve(p, vg, geom)
         force[k], power[k], moment[k] = step.force, step.power, step.moment
