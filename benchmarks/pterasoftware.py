@@ -11,7 +11,7 @@ One rigid flat rectangular wing (chord c = 1 m, span ``--aspect-ratio`` c, unifo
 ``--chordwise`` x ``--spanwise`` panels, no symmetry plane), one time step dt = dc / U
 (the stream travels one chordwise panel per step), the wake convected by the free stream
 alone (dragonwing's ``wake="prescribed"``, PteraSoftware's ``prescribed_wake=True``),
-never truncated. Three cases, each run by both codes in this process (``--cases``):
+never truncated. Four cases, each run by both codes in this process (``--cases``):
 
 * ``steady``: the wing fixed at ``--alpha`` in the stream, started impulsively and run for
   ``--chords`` chords of travel; CL at the last step, beside dragonwing's steady
@@ -24,6 +24,21 @@ never truncated. Three cases, each run by both codes in this process (``--cases`
 * ``heave``: the same wing at ``--alpha`` heaving z = h0 sin(2 pi t / T) (h0 =
   ``--heave`` c, T = ``--steps-per-cycle`` dt) for ``--cycles`` cycles; mean and peak CL
   over the last cycle, the amplitude of CL beside Theodorsen's two-dimensional one.
+* ``tilt`` (``--cases tilt``): the ``steady`` case with the wing held still at the
+  flapping angle ``--tilt`` deg about its root chord (PteraSoftware's base wing
+  ``angles_Gs_to_Wn_ixyz = (tilt, 0, 0)``): the geometry, reference area and force axes
+  of a flapped wing without its motion; beside ``steady``, CL / CL(0) against the
+  cos^2(tilt) of the normal force's lift share times the normal stream's.
+
+dragonwing runs with its default placement of the latest shed vortex (the trailing row of
+rings U dt / 4 beyond the edge along the chord) and, as ``*_relative``, with
+PteraSoftware's (``simulate(..., trailing="relative")``: at (V - v_TE) dt / 4, a quarter
+of the edge's travel relative to the air): the two differ where the edge moves across the
+chord, and in the flapping wing's mean lift as the amplitude squared.
+``dragonwing_as_pterasoftware`` is the Kutta-Joukowski force with the relative placement
+and PteraSoftware's two load conventions that dragonwing's load fix changed (``ps_loads``:
+the step's force at its end, dGamma/dt over the panel's area): PteraSoftware's model term
+by term, a diagnostic of the differences.
 
 PteraSoftware runs stock (its vortex core r_c^2 = (0.03 c_smc)^2 + 4 a (nu + 1e-4 |Gamma|)
 age, the bound rings too) and with the core removed: the benchmark wraps its two
@@ -114,7 +129,11 @@ def dw_run(
     v_inf, e_l = _dw_frame(case["alpha"])
     t = np.arange(nt) * dt
     qs = 0.5 * RHO * SPEED**2 * span * CHORD
-    if case.get("flap", 0.0) != 0.0:  # rigid rotation about the root chord (the y axis)
+    if case.get("tilt", 0.0) != 0.0:  # held still at the angle tilt about the root chord
+        f = math.radians(case["tilt"])
+        pts, vel = p0.copy(), np.zeros_like(p0)
+        pts[..., 0], pts[..., 2] = p0[..., 0] * math.cos(f), p0[..., 0] * math.sin(f)
+    elif case.get("flap", 0.0) != 0.0:  # rigid rotation about the root chord (the y axis)
         phi = math.radians(case["flap"]) * np.sin(2.0 * math.pi * t / case["period"])
         pts = np.broadcast_to(p0, (nt, *p0.shape)).copy()
         pts[..., 0] = p0[..., 0] * np.cos(phi)[:, None, None]
@@ -176,6 +195,28 @@ def no_core():
             setattr(af, n, f)
 
 
+@contextlib.contextmanager
+def ps_loads():
+    """dragonwing with PteraSoftware's two load conventions that its load fix changed
+    (docs/uvlm.md, "Loads", *Not changed*): each step's force left at the step's end (no
+    ``at_step_time``) and dGamma/dt over the panel's area, not the ring's; undone after.
+    A diagnostic: with ``trailing="relative"`` too, the two codes solve one problem."""
+    from dragonwing.aero.uvlm import solver
+
+    saved = solver.at_step_time, solver._ring_area
+    solver.at_step_time = lambda half, previous_half: np.asarray(half)
+    solver._ring_area = lambda lat: lat.area
+    try:
+        yield
+    finally:
+        solver.at_step_time, solver._ring_area = saved
+
+
+def _dw_as_ps(case: dict) -> dict:
+    with ps_loads():
+        return dw_run(case, kutta_joukowski=True, trailing="relative")
+
+
 def ps_problem(case: dict):
     ps = _ps()
     nc, ns = case["chordwise"], case["spanwise"]
@@ -192,7 +233,7 @@ def ps_problem(case: dict):
     ]  # fmt: skip
     wing = ps.geometry.wing.Wing(
         wing_cross_sections=sections, symmetric=False, num_chordwise_panels=nc,
-        chordwise_spacing="uniform",
+        chordwise_spacing="uniform", angles_Gs_to_Wn_ixyz=(case.get("tilt", 0.0), 0.0, 0.0),
     )  # fmt: skip
     airplane = ps.geometry.airplane.Airplane(wings=[wing])
     if case.get("flap", 0.0) != 0.0:
@@ -268,7 +309,7 @@ def make_cases(args) -> dict:
     hv = dict(base, heave=args.heave, period=period, steps=args.cycles * args.steps_per_cycle + 1)
     fl = dict(base, heave=0.0, flap=args.flap, period=period,
               steps=args.cycles * args.steps_per_cycle + 1)  # fmt: skip
-    return {"steady": st, "heave": hv, "flap": fl}
+    return {"steady": st, "heave": hv, "flap": fl, "tilt": dict(st, tilt=args.tilt)}
 
 
 def timed(func, repeats: int):
@@ -309,7 +350,13 @@ def compare(args) -> dict:
         "dragonwing_core_0.03c": lambda c: dw_run(c, core=0.03 * CHORD),
         "pterasoftware": lambda c: ps_run(c),
         "pterasoftware_no_core": lambda c: _ps_no_core(c),
-    }
+        # PteraSoftware's placement of the latest shed vortex (docs: "A rigid flapping wing")
+        "dragonwing_relative": lambda c: dw_run(c, trailing="relative"),
+        "dragonwing_kutta_joukowski_relative": lambda c: dw_run(c, kutta_joukowski=True,
+                                                                trailing="relative"),
+        # and PteraSoftware's two load conventions (ps_loads): its model, term by term
+        "dragonwing_as_pterasoftware": _dw_as_ps,
+    }  # fmt: skip
     if args.free_wake:  # the wake convected by the local velocity (wake on wake: O(Nw^2))
         runs["dragonwing_free"] = lambda c: dw_run(c, wake="free")
         runs["dragonwing_kutta_joukowski_free"] = lambda c: dw_run(c, kutta_joukowski=True,
@@ -323,7 +370,7 @@ def compare(args) -> dict:
             wall, cpu, r = timed(lambda run=run, case=case: run(case), args.repeats)
             print(f"  {name} {code}: {cpu:.3g} s CPU, {wall:.3g} s wall", file=sys.stderr)
             cl = r["cl"]
-            if name == "steady":
+            if name in ("steady", "tilt"):
                 res[code] = {"cl": float(cl[-1]), "wall_s": wall, "cpu_s": cpu}
             else:
                 last = _tail(cl, args.steps_per_cycle)
@@ -343,8 +390,10 @@ def compare(args) -> dict:
         out["references"]["reduced_frequency"] = k
         out["references"]["theodorsen_abs_C"] = float(abs(theodorsen(k)))
         out["references"]["theodorsen_2d_cl_amplitude"] = float(amp)
-    pairs = [(d, p) for d in ("dragonwing", "dragonwing_kutta_joukowski")
+    pairs = [(d, p) for d in ("dragonwing", "dragonwing_kutta_joukowski", "dragonwing_relative",
+                              "dragonwing_kutta_joukowski_relative")
              for p in ("pterasoftware", "pterasoftware_no_core")]  # fmt: skip
+    pairs.append(("dragonwing_as_pterasoftware", "pterasoftware_no_core"))
     if args.free_wake:
         pairs += [("dragonwing_free", "pterasoftware_no_core_free"),
                   ("dragonwing_kutta_joukowski_free", "pterasoftware_no_core_free"),
@@ -354,11 +403,13 @@ def compare(args) -> dict:
     ratios = {}
     for dw_name, ps_name in pairs:
         r = ratios[f"{dw_name}/{ps_name}"] = {}
-        if "steady" in out:
-            st = out["steady"]
-            r["steady_wall_time_ratio"] = st[ps_name]["wall_s"] / st[dw_name]["wall_s"]
-            r["steady_cpu_time_ratio"] = st[ps_name]["cpu_s"] / st[dw_name]["cpu_s"]
-            r["steady_cl_rel_diff"] = st[dw_name]["cl"] / st[ps_name]["cl"] - 1.0
+        for name in ("steady", "tilt"):
+            if name not in out:
+                continue
+            st = out[name]
+            r[f"{name}_wall_time_ratio"] = st[ps_name]["wall_s"] / st[dw_name]["wall_s"]
+            r[f"{name}_cpu_time_ratio"] = st[ps_name]["cpu_s"] / st[dw_name]["cpu_s"]
+            r[f"{name}_cl_rel_diff"] = st[dw_name]["cl"] / st[ps_name]["cl"] - 1.0
         for name in unsteady:
             d, p = out[name][dw_name], out[name][ps_name]
             r[f"{name}_wall_time_ratio"] = p["wall_s"] / d["wall_s"]
@@ -367,6 +418,9 @@ def compare(args) -> dict:
             r[f"{name}_peak_cl_rel_diff"] = d["peak_cl"] / p["peak_cl"] - 1.0
             r[f"{name}_cl_amplitude_rel_diff"] = d["cl_amplitude"] / p["cl_amplitude"] - 1.0
     out["ratios"] = ratios
+    if "steady" in out and "tilt" in out:  # the held wing's CL over the flat one's
+        out["references"]["cos2_tilt"] = math.cos(math.radians(args.tilt)) ** 2
+        out["tilt_over_steady"] = {c: out["tilt"][c]["cl"] / out["steady"][c]["cl"] for c in runs}
     return out
 
 
@@ -427,12 +481,14 @@ def main() -> None:
     ap.add_argument("--chords", type=float, default=20.0, help="travel of the steady case")
     ap.add_argument("--heave", type=float, default=0.1, help="heave amplitude / chord")
     ap.add_argument("--flap", type=float, default=5.0, help="flapping amplitude [deg]")
+    ap.add_argument("--tilt", type=float, default=15.0,
+                    help="the tilt case's angle about the root chord [deg]")  # fmt: skip
     ap.add_argument("--steps-per-cycle", type=int, default=24)
     ap.add_argument("--cycles", type=int, default=3)
     ap.add_argument("--repeats", type=int, default=2, help="timed runs of each (best)")
     ap.add_argument("--json", action="store_true", help="print the results as JSON")
     ap.add_argument("--cases", default="steady,heave",
-                    help="of steady, heave, flap (comma-separated)")  # fmt: skip
+                    help="of steady, heave, flap, tilt (comma-separated)")  # fmt: skip
     ap.add_argument("--free-wake", action="store_true",
                     help="also the free wake: dragonwing's wake='free', PteraSoftware's "
                     "prescribed_wake=False (core removed)")  # fmt: skip
@@ -472,7 +528,7 @@ def main() -> None:
     print(f"references {out['references']}")
     print(f"kernel {out['dragonwing_kernel']}, load {out['load_average_before']} -> "
           f"{out['load_average_after']} on {out['cpus']} CPUs")  # fmt: skip
-    for name in ("steady", "heave", "flap"):
+    for name in ("steady", "heave", "flap", "tilt"):
         if name not in out:
             continue
         print(f"{name}: {out[name]['panels']} panels, {out[name]['steps']} steps")
