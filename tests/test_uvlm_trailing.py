@@ -115,7 +115,7 @@ def test_both_placements_converge_to_one_flapping_lift_the_relative_one_faster(f
     assert lim["chord"] == pytest.approx(lim["relative"], rel=1e-3)
     ref = lim["relative"]
     err = {tr: abs(c[12, tr] - ref) for tr in ("chord", "relative")}
-    # at 12 steps a cycle (the edge's tip moves 0.7 U): the chord placement's mean lift is
+    # at 12 steps a cycle (the edge's tip moves up to 0.55 U): the chord placement's mean is
     # 2.3 % low, the relative one's 0.5 %
     assert err["relative"] < 0.35 * err["chord"]
     assert err["relative"] / ref < 0.01
