@@ -492,7 +492,7 @@ def simulate(
         along which the step's wake leaves the edge (PteraSoftware's placement, after
         T. Lambert's thesis, pp. 37-39, as its source says: unverified). The two differ
         where the edge moves across the chord (a flapping or heaving wing), by
-        |v_TE| dt / 4: first order in dt, both converge to one limit; in the flapping
+        ``|v_TE| dt / 4``: first order in dt, both converge to one limit; in the flapping
         wing's mean lift their difference grows as the amplitude squared
         (docs/uvlm_comparison.md, "A rigid flapping wing").
     """
