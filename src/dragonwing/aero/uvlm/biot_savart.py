@@ -70,7 +70,8 @@ NUMBA_MIN_PAIRS = 1_000_000
 #: Fewest point-segment pairs of a whole run (the caller's estimate, :func:`run_kernel`)
 #: for which ``"auto"`` uses numba for every call of the run, the small ones included.
 #: Set from the measurement (docs/uvlm.md, "Speed"): numba's one-off cost in a new process
-#: over the CPU it saves per pair, with a margin.
+#: (1.0 s of CPU) over the CPU it saves a pair (35-50 ns in single calls of 3e4-1e6 pairs,
+#: 69-88 ns over whole flapping runs) is 1.1e7-2.9e7 pairs.
 NUMBA_RUN_PAIRS = 20_000_000
 _state = {"choice": "auto"}
 #: Whether the run being computed (:func:`run_kernel`) takes numba for every call.
@@ -117,14 +118,14 @@ def set_kernel(name: str = "auto") -> str:
 @contextlib.contextmanager
 def run_kernel(pairs: float):
     """Within the block, one run of about ``pairs`` point-segment pairs in all (the
-    caller's estimate, a lower bound): under ``"auto"``, numba for every call of the run
+    caller's estimate): under ``"auto"``, numba for every call of the run
     when ``pairs >= NUMBA_RUN_PAIRS`` and numba is installed and compiles (loaded now),
     the rule by call size (:data:`NUMBA_MIN_PAIRS`) otherwise; ``"numpy"`` and
     ``"numba"`` chosen by :func:`set_kernel` are kept. Yields ``"numba"`` when the run
     takes numba for every call, else the rule in force (``"auto"``, ``"numpy"``).
 
     Why a run and not a call: numba pays once per process (its import and the kernel
-    loaded from its cache) and then about 90 ns per pair on every call, the small ones
+    loaded from its cache) and then saves 35-90 ns a pair on every call, the small ones
     included; whether that pays is a property of the whole run (its total pairs), which
     the run knows before its first step. The choice depends on the run alone, so a run
     repeated in one process gives the same bits (docs/uvlm.md, "Speed")."""
