@@ -25,6 +25,11 @@ load average (``os.getloadavg``) before and after. The ratios are of this one ru
   default kernel choice, and with ``set_kernel("numba")``), against the issue's 5 s;
 * the Wagner trend over AR 4, 8, 16, 32 (CL(s) / CL_steady - phi(s) at s = 2, 4, 8).
 
+``--limits`` runs instead the classical limits and convergence studies of docs/uvlm.md
+("Checks": Helmbold, span efficiency, Wagner, Theodorsen by AR, the heave's mesh and time
+step, the impulsive start by time step, the wake length, the free wake) and updates their
+keys (``limits``, ``wagner_minus_phi``) of ``benchmarks/uvlm.json``, the rest kept.
+
 ``--flapping`` runs instead ``dw.flap`` with the lattice (the cases of
 benchmarks/flapping_uvlm.py, elastic, the default mesh, 3 cycles) with each kernel and
 ``"auto"``, one run each, and writes ``benchmarks/uvlm_flapping.json``.
@@ -50,7 +55,7 @@ import numpy as np
 import dragonwing as dw
 from dragonwing.aero.uvlm import biot_savart as bs
 from dragonwing.aero.uvlm import simulate, solver, steady
-from dragonwing.aero.uvlm.analytic import wagner
+from dragonwing.aero.uvlm.analytic import helmbold, wagner
 from dragonwing.aero.uvlm.geometry import flat_grid
 
 
@@ -212,6 +217,92 @@ def wagner_trend(ars, nc: int = 4) -> dict:
     return out
 
 
+def limits(tiny: bool) -> dict:
+    """The classical limits and convergence studies of docs/uvlm.md ("Checks"), one run:
+    the steady slope against Helmbold by AR and mesh, the near-field span efficiency,
+    the Wagner excess, Theodorsen (heave, pitch) by AR, the heave's mesh and time-step
+    trends (benchmarks/uvlm_loads.py's ``oscillate``), the impulsive start by U dt / dc
+    (C_L / alpha at 2 and 6 chords, linear in time between steps), the steady wake length
+    (the paper's planform, ``dw.fixed_wing``) and the free wake with a 2 % core."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from uvlm_loads import oscillate  # the sibling benchmark
+
+    bs.set_kernel("auto")
+    a = math.radians(5.0)
+    v = np.array([0.0, math.cos(a), math.sin(a)])
+    e = np.array([0.0, -math.sin(a), math.cos(a)])
+    out: dict = {"load": {"load_average_before": list(os.getloadavg())}}
+
+    def slope(ar, nc, ns):
+        h = steady(flat_grid(_Rectangle(ar), nc, ns), v, 1.0, 1e3)
+        return h, float(h.force[0] @ e / (0.5 * ar) / a)
+
+    meshes = [(2, 8), (4, 16)] if tiny else [(4, 16), (8, 32), (16, 32)]
+    out["steady_slope"] = {
+        str(ar): {f"{nc}x{ns}": slope(ar, nc, ns)[1] for nc, ns in meshes}
+        | {"helmbold": helmbold(ar)}
+        for ar in (1.0, 2.0, 4.0)
+    }
+    out["steady_slope_4x2A"] = {
+        str(ar): {"uvlm": slope(ar, 4, int(2 * ar))[1], "helmbold": helmbold(ar)}
+        for ar in (8.0, 32.0)
+    }
+    eff = {}
+    for ar, nc, ns in ((4.0, 4, 8), (4.0, 8, 16), (8.0, 4, 16), (8.0, 8, 32)):
+        h, _ = slope(ar, nc, ns)
+        cl, cd = h.force_kj[0] @ e / (0.5 * ar), h.force_kj[0] @ v / (0.5 * ar)
+        eff[f"AR {ar:g} {nc}x{ns}"] = {
+            "span_efficiency": float(cl**2 / (math.pi * ar * cd)),
+            "side_over_lift": float(abs(h.force_kj[0][0]) / cl),
+        }
+    out["span_efficiency"] = eff
+    ars = (4, 8) if tiny else (4, 8, 16, 32)
+    out["wagner_minus_phi"] = wagner_trend(ars)
+
+    def row(motion, ar, nc, ns, sub=1):
+        b, kj, wall = oscillate(motion, ar, nc, ns, sub=sub)
+        return {"amplitude": abs(b), "phase_deg": math.degrees(np.angle(b)),
+                "kj_amplitude": abs(kj), "kj_phase_deg": math.degrees(np.angle(kj)),
+                "bernoulli_over_kj_minus_1": abs(b / kj - 1), "wall_s": wall}  # fmt: skip
+
+    out["theodorsen"] = {m: {str(ar): row(m, ar, 4, 2 * ar) for ar in ars}
+                         for m in ("heave", "pitch")}  # fmt: skip
+    out["heave_mesh_AR4"] = {f"{nc}x{4 * nc}": row("heave", 4, nc, 4 * nc)
+                             for nc in ((2, 4) if tiny else (2, 4, 8))}  # fmt: skip
+    out["heave_time_step_AR4"] = {
+        f"{nc}x8 dt=dc/U/{sub}": row("heave", 4, nc, 8, sub)
+        for nc, subs in ((4, (1, 2, 4)), (2, (1, 2, 4, 8)))
+        for sub in (subs[:2] if tiny else subs)
+    }
+    start = {}
+    p = flat_grid(_Rectangle(4.0), 4, 8)
+    for r in (0.5, 1.0) if tiny else (0.25, 0.5, 1.0, 2.0, 3.0):
+        dt = 0.25 * r
+        t = np.arange(math.ceil(6.0 / dt) + 1) * dt
+        h = simulate(p, np.zeros_like(p), t, v, 1.0, wake_rows=1000, wake="prescribed",
+                     kutta_joukowski=False)  # fmt: skip
+        cl = h.force @ e / (0.5 * 4.0) / a
+        start[f"U dt / dc = {r:g}"] = {f"{c:g} chords": float(np.interp(c, t, cl))
+                                       for c in (2.0, 6.0)}  # fmt: skip
+    out["impulsive_by_time_step_AR4_4x8"] = start
+    uv = {"air": {"model": "uvlm"}}
+    out["wake_length_paper_4x12"] = {
+        f"{rows // 4} chords": dw.fixed_wing(
+            uv, {"uvlm": {"wake_rows": rows}}, start="steady"
+        ).summary["lift_slope_per_rad"]
+        for rows in (40, 100, 400, 4000)
+    }
+    p = flat_grid(_Rectangle(4.0), 4, 8)
+    t = np.arange(13) * 0.25
+    base = simulate(p, np.zeros_like(p), t, v, 1.0, wake_rows=100, wake="prescribed")
+    free = simulate(p, np.zeros_like(p), t, v, 1.0, wake_rows=100, wake="free", core=0.02)
+    out["free_wake_core_0.02_3_chords_cl_ratio_minus_1"] = float(
+        free.force[-1] @ e / (base.force[-1] @ e) - 1.0
+    )
+    out["load"]["load_average_after"] = list(os.getloadavg())
+    return out
+
+
 def flapping() -> dict:
     """``dw.flap`` (elastic, with the rigid wing beside it) in forward flight and hovering,
     with the numpy and numba kernels and the default ``"auto"``: CPU and wall [s]."""
@@ -249,7 +340,26 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--no-write", action="store_true", help="do not write benchmarks/uvlm.json")
     ap.add_argument("--flapping", action="store_true", help="only dw.flap by kernel")
+    ap.add_argument("--limits", action="store_true",
+                    help="only the classical limits and convergence studies: update their "
+                    "keys (limits, wagner_minus_phi) of uvlm.json, the rest kept")  # fmt: skip
     args = ap.parse_args()
+    if args.limits:
+        import datetime
+
+        c, t = time.process_time(), time.perf_counter()
+        lim = limits(args.tiny)
+        lim["load"] |= {"cpu_s": time.process_time() - c, "wall_s": time.perf_counter() - t,
+                        "date_utc": datetime.datetime.now(datetime.UTC).isoformat("T", "minutes"),
+                        "command": "python benchmarks/uvlm.py --limits"}  # fmt: skip
+        print(json.dumps(lim, indent=1))
+        if not (args.tiny or args.no_write):
+            path = Path(__file__).with_name("uvlm.json")
+            res = json.loads(path.read_text())
+            res["wagner_minus_phi"] = lim.pop("wagner_minus_phi")
+            res["limits"] = lim
+            path.write_text(json.dumps(res, indent=2) + "\n")
+        return
     if args.flapping:
         bs.set_kernel("numba")  # compile or load before any timing
         res = {"load_average_before": list(os.getloadavg()), "flapping": flapping(),
@@ -286,7 +396,10 @@ def main() -> None:
     res["load_average_after"] = list(os.getloadavg())
     print(json.dumps(res, indent=1))
     if not (args.tiny or args.no_write):
-        Path(__file__).with_name("uvlm.json").write_text(json.dumps(res, indent=2) + "\n")
+        path = Path(__file__).with_name("uvlm.json")
+        if path.exists():  # the --limits run's keys are kept
+            res.setdefault("limits", json.loads(path.read_text()).get("limits"))
+        path.write_text(json.dumps(res, indent=2) + "\n")
 
 
 if __name__ == "__main__":
