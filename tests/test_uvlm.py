@@ -144,18 +144,22 @@ def test_impulsive_start_tends_to_the_steady_solution(impulsive, steady_slopes):
         assert np.all(np.diff(cl[2:]) > 0)
 
 
-def test_impulsive_start_approaches_wagner_as_the_aspect_ratio_grows(impulsive, steady_slopes):
-    """CL(s) / CL_steady against phi(s) at s = 2, 4, 8 semichords: a finite wing reaches
-    its steady lift sooner (the trailing vortices), and less so at the larger AR."""
+def test_impulsive_start_approaches_wagner_as_the_aspect_ratio_grows(impulsive):
+    """CL(s) / CL_steady (the steady solve of the same mesh) against phi(s) at s = 2, 4,
+    8 semichords: a finite wing reaches its steady lift sooner (the trailing vortices), and
+    less so at the larger AR; the excess is docs/uvlm.md's table (``python
+    benchmarks/uvlm.py --limits``; before the load fix 0.243, 0.188, 0.129 at AR 4)."""
     s = np.array([2.0, 4.0, 8.0])
     i = (s / 2 / 0.25).astype(int)  # s = 2 U t / c, dt = 0.25
     phi = wagner(s)
     err = {}
     for ar, cl in impulsive.items():
-        ratio = cl[i] / (steady_slopes[ar] * ALPHA)
+        ratio = cl[i] / _cl(steady(_grid(ar), V_INF, 1.0, 1e3).force[0], ar)
         err[ar] = ratio - phi
         assert np.all(err[ar] > 0)
     assert np.all(err[8.0] < err[4.0])
+    np.testing.assert_allclose(err[4.0], [0.205, 0.175, 0.126], atol=1e-3)
+    np.testing.assert_allclose(err[8.0], [0.138, 0.123, 0.097], atol=1e-3)
 
 
 def _heave(ar: float, k: float) -> complex:
