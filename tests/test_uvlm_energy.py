@@ -48,8 +48,8 @@ def _centres(grid: np.ndarray) -> np.ndarray:
 @pytest.fixture(scope="module")
 def balances() -> dict[int, dict[str, float]]:
     """The energy terms [J] of one first period of free vibration in the stream, per
-    steps a period: 6 x 4 terms, 2 x 5 panels, the wing held still (its plane vertical,
-    edge-on to the stream along -X, as tests/test_flap_uvlm.py's heaving plate), started
+    steps a period: 6 x 4 terms, 2 x 5 panels, the wing held still at zero incidence in
+    a stream along its chord (the frame of tests/test_flap_uvlm.py's heaving plate), started
     from eta_1 = 1 / omega_1 (energy 1/2), the flow started with it."""
     cfg = Config.from_dict({"discretisation": {"nx": 6, "ny": 4}})
     modes = build_modes(cfg.plate, cfg.discretisation)
