@@ -84,8 +84,9 @@ def test_pitch_lift_limits():
 def test_bernoulli_and_segment_lift_agree_on_a_heaving_wing():
     """The regression of issue 17: the panel pressure (K&P's form) left out the force of
     the trailing-edge segment (the step's shed vortex), and its lift amplitude was 15 %
-    above the segment force's at dt = dc / U (25 % at 2 chordwise panels). Now the two
-    agree; the histories agree step by step too."""
+    above the segment force's at dt = dc / U with 4 chordwise panels (33 % in this case,
+    2 x 8: benchmarks/uvlm.json, ``limits_before_load_fix``). Now the two agree; the
+    histories agree step by step too."""
     b, kj, h = _oscillate("heave", 4.0, 2, 8, cycles=3)
     assert abs(abs(b) / abs(kj) - 1) < 2e-3 and abs(np.angle(b / kj)) < 1e-3, (b, kj)
     scale = np.abs(h.force_kj[:, 2]).max()
