@@ -1,5 +1,5 @@
 """The coupled wing and lattice conserve energy (issue 17, "Coupled invariants";
-docs/uvlm.md, "Energy"): a check of the physics, independent of Newmark's algebra.
+docs/uvlm.md, "Energy of the coupled wing"): the physics, apart from Newmark's algebra.
 
 ``UvlmMarch.energy["residual"]`` (flight/uvlm.py; tests/test_flap_uvlm.py) is the
 average-acceleration rule's own per-step identity, exact for any force: it cannot tell a
