@@ -398,7 +398,8 @@ def main() -> None:
     if not (args.tiny or args.no_write):
         path = Path(__file__).with_name("uvlm.json")
         if path.exists():  # the --limits run's keys are kept
-            res.setdefault("limits", json.loads(path.read_text()).get("limits"))
+            old = json.loads(path.read_text())
+            res |= {k: old[k] for k in ("limits", "limits_before_load_fix") if k in old}
         path.write_text(json.dumps(res, indent=2) + "\n")
 
 
