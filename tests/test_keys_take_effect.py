@@ -293,9 +293,19 @@ def test_a_study_axis_on_a_key_its_outputs_do_not_read_is_refused(output, values
     """``dragonwing sweep``: an axis on a key none of the study's outputs reads would give
     every case the same values; refused, naming the key (before: e.g. an axis on
     load.pressure with frequencies ran, all equal). A key read is accepted."""
+    from dragonwing.params.conditional import CONDITIONS
     from dragonwing.studies.study import loads_study, output_reads
 
     reads = output_reads(output, DEFAULT)
+    # a key read only for some values of another (pulse.frequency: 'sine') is not read here
+    unread = {
+        c.key
+        for c in CONDITIONS
+        if c.applies(reads)
+        and not c.reads_with(
+            getattr(getattr(DEFAULT, c.controller.split(".")[0]), c.controller.split(".")[1])
+        )
+    }
     tried = accepted = 0
     for (section, key), table in values.items():
         if len(table) != 1 or section in ("uvlm",) or isinstance(table[key], (str, bool)):
@@ -304,7 +314,7 @@ def test_a_study_axis_on_a_key_its_outputs_do_not_read_is_refused(output, values
             f'[outputs]\nnames = ["{output}"]\n[[axis]]\nkey = "{section}.{key}"\n'
             f"values = [{_toml(table[key])}]\n"
         )
-        if reads_key(reads, section, key):
+        if reads_key(reads, section, key) and f"{section}.{key}" not in unread:
             try:
                 loads_study(text)
             except ParameterError as exc:

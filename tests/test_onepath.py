@@ -86,7 +86,7 @@ def test_preset_is_the_same_plate_on_every_path(capsys, tmp_path):
     assert dw.as_config(str(toml)).plate == ref
     assert replace(dw.Plate(), preset=SYM) == ref
     assert resolve(build_parser().parse_args(["modes", "--preset", SYM])).plate == ref
-    assert study_config(f'[base.plate]\npreset = "{SYM}"', "air.density", 1.29).plate == ref
+    assert study_config(f'[base.plate]\npreset = "{SYM}"', "air.added_mass", "none").plate == ref
     f1 = cli_json(capsys, "modes", "--preset", SYM)["frequencies_hz"][0]
     assert f1 == quiet(dwapi.modes, dw.Plate(preset=SYM)).frequencies[0]
 
@@ -297,7 +297,7 @@ def test_every_path_builds_the_same_wing(preset, keys, axis, nx, ny, basis):
     if axis in plate:
         study = study_config(base, f"plate.{axis}", value)
     else:  # the key is not given: vary another, unrelated one
-        study = study_config(base, "air.density", 1.29)  # read by frequencies, at its default
+        study = study_config(base, "air.added_mass", "none")  # read by frequencies, at its default
     ref = quiet(dw.wing, api)
     for cfg in (cli, mapping, study):
         assert cfg.plate == api.plate and cfg.discretisation == api.discretisation

@@ -96,27 +96,33 @@ def configured(parts: tuple, sections: Mapping[str, Any], reads: Any, what: str)
     Raises
     ------
     ParameterError
-        As :func:`as_config`, or naming the first keyword key ``what`` does not read.
+        As :func:`as_config`, or naming the first keyword key ``what`` does not read, or
+        one read only for some values of another key that the configuration makes unread
+        (:data:`dragonwing.params.conditional.CONDITIONS`, both keys named).
     """
     from dataclasses import fields
 
     from ..params import reads_key
+    from ..params.conditional import check_conditional
 
     cfg = as_config(*parts, **sections)
     keys = reads(cfg) if callable(reads) else reads
+    given = set()  # the keyword keys: a key read only for some values of another, checked
     for name, value in sections.items():
         if isinstance(value, Mapping):
-            given = [(k, v) for k, v in value.items()]
+            pairs = [(k, v) for k, v in value.items()]
         else:  # a section instance (as_config checked its type)
             default = type(value)()
-            given = [(f.name, getattr(value, f.name)) for f in fields(value)
+            pairs = [(f.name, getattr(value, f.name)) for f in fields(value)
                      if getattr(value, f.name) != getattr(default, f.name)]  # fmt: skip
-        for key, v in given:
+        for key, v in pairs:
             if not reads_key(keys, name, key):
                 raise ParameterError(
                     f"{name}.{key}", v, f"left out: {what} does not read it "
                     "(docs/cli.md, 'Keys a command reads')",
                 )  # fmt: skip
+            given.add(f"{name}.{key}")
+    check_conditional(cfg, keys, what, given)  # (dragonwing.params.conditional)
     return cfg
 
 

@@ -26,6 +26,7 @@ from .._version import __version__
 from ..config import load
 from ..errors import ParameterError, ValidityWarning
 from ..params import Config
+from ..params.conditional import check_conditional
 from ..threads import blas_threads
 from . import aero, dynamics, flight, frf, paper, plate, sweep, validate, viz, wings
 from . import fit as fit_command
@@ -98,13 +99,20 @@ def flag_keys() -> dict[str, tuple[str, str, str]]:
 
 def refuse_unread(command: Command, cfg: Config, args: argparse.Namespace) -> None:
     """Refuse a flag or a ``--config`` key that ``command`` does not read (docs/cli.md,
-    "Keys a command reads"): checked on the configuration with every flag applied."""
+    "Keys a command reads"): checked on the configuration with every flag applied; then a
+    key read only for some values of another that this configuration makes unread
+    (:data:`dragonwing.params.conditional.CONDITIONS`; not for ``config``, which reads
+    nothing, and ``sweep``, whose study checks its cases)."""
     keys = flag_keys()
     updates: dict[str, dict[str, Any]] = {}
     for dest, (_, section, key) in keys.items():
         if dest not in FLAG_MAP and getattr(args, dest, None) is not None:
             updates.setdefault(section, {})[key] = getattr(args, dest)
-    check_reads(command, Config.from_dict(updates, cfg) if updates else cfg, args, keys)
+    full = Config.from_dict(updates, cfg) if updates else cfg
+    check_reads(command, full, args, keys)
+    reads = command.reads_of(full, args)
+    if reads != ("*",):
+        check_conditional(full, reads, f"dragonwing {command.name}")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -203,10 +203,13 @@ def flap_reads(cfg: Config) -> tuple[str, ...]:
     """What the flapping cycle reads: :data:`FLAP_READS`, and with ``air.model = "uvlm"``
     the lattice's keys (but the impact's ``uvlm.modes``); the blade-element strips
     (``flapping.strips``) only where strips are integrated: the quasi-steady air, or the
-    strip added mass without the lattice (which carries its own)."""
+    strip added mass without the lattice (which carries its own); the air's density not in
+    the vacuum (``air.model = "none"`` without the strip added mass)."""
     air = cfg.air
     reads = (*FLAP_READS, "uvlm", "!uvlm.modes") if air.model == "uvlm" else FLAP_READS
     strips = air.model == "quasi-steady" or (air.model != "uvlm" and air.added_mass == "strip")
+    if air.model == "none" and air.added_mass != "strip":
+        reads = (*reads, "!air.density")
     return reads if strips else (*reads, "!flapping.strips")
 
 

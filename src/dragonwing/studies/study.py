@@ -124,37 +124,167 @@ def _field(key: Any, where: str):
 
 
 def output_reads(output: str, base: Config) -> tuple[str, ...]:
-    """The keys a study output depends on (the vocabulary of
-    :func:`dragonwing.params.config.reads_key`), as the command computing it reads them: on either
-    branch of a solver choice (the Ritz terms or the Chang series' are read by some case of
-    a study that sweeps the choice)."""
-    from ..params.config import FLAP_READS, MODAL_READS, RESPONSE_READS, lift_reads
+    """The keys a study output depends on in a case of configuration ``base`` (the
+    vocabulary of :func:`dragonwing.params.config.reads_key`), as the command computing it
+    reads them (``static``, ``impulse``, ``lift``, ``flap``): a solver choice's branch
+    (the Ritz terms or the Chang series') is the one ``base`` takes, so a study sweeping the
+    choice reads each branch in some of its cases (:func:`check_study_keys`)."""
+    from ..params.config import MODAL_READS, RESPONSE_READS, flap_reads, lift_reads, static_reads
     from .batch import FLAP_OUTPUTS, OUTPUTS
 
     if output in ("frequencies", "kinds"):
         return MODAL_READS
     if output == "static_tip":
-        return ("plate", "static", "discretisation", "distribution", "load.pressure",
-                "load.include_weight", "load.gravity")  # fmt: skip
+        return static_reads(base)
     if output == "max_tip":
         return RESPONSE_READS
-    if output in FLAP_OUTPUTS:  # the lattice's keys with air.model = "uvlm" (checked above)
-        return (*FLAP_READS, "uvlm")
+    if output in FLAP_OUTPUTS:  # the lattice's keys with air.model = "uvlm"
+        return flap_reads(base)
     if output in OUTPUTS:  # the lifts of Eqs. 28-31
-        return (*lift_reads(base, uvlm=False), "static.series_terms")
+        return lift_reads(base, uvlm=False)
     raise ParameterError("outputs.names", output, "one of " + ", ".join(OUTPUTS))
 
 
-def check_swept_keys(keys: list[str], outputs: tuple[str, ...], base: Config) -> None:
-    """Refuse an axis or design variable on a key no output of the study depends on
-    (every case would hold the same values: docs/sweep.md)."""
-    reads = [output_reads(o, base) for o in outputs]
-    for key in keys:
-        section, name = key.split(".")
-        if not any(reads_key(r, section, name) for r in reads):
+#: Most representative cases :func:`case_classes` builds (a product of the values of the
+#: swept controlling keys); beyond, each swept controlling key is varied alone on the base.
+MAX_CLASSES = 512
+
+
+def case_classes(
+    base: Config, axes: tuple[Axis, ...] = (), design: Design | None = None
+) -> list[Config]:
+    """One configuration per class of cases that read the same keys: the base with each
+    combination of the values the study gives the controlling keys
+    (:data:`dragonwing.params.conditional.CONTROLLERS`; of a random design, one drawn value
+    per pattern of its conditions), other axes at the base's values. A combination that is
+    not a valid configuration is left out (its cases fail by themselves); the base is
+    the one class of a study that sweeps no controlling key."""
+    from itertools import product
+
+    from ..params.conditional import CONDITIONS, CONTROLLERS
+
+    choices: list[tuple[str, tuple]] = []
+    for a in axes:
+        if a.key in CONTROLLERS:
+            choices.append((a.key, a.values))
+    if design is not None:
+        drawn = design.samples() if any(v.key in CONTROLLERS for v in design.variables) else {}
+        for v in design.variables:
+            if v.key not in CONTROLLERS:
+                continue
+            conds = [c for c in CONDITIONS if c.controller == v.key]
+            picks: dict[tuple, float] = {}
+            for value in drawn[v.name]:
+                picks.setdefault(tuple(c.reads_with(float(value)) for c in conds), float(value))
+            choices.append((v.key, tuple(picks.values())))
+    if not choices:
+        return [base]
+    if math.prod(len(values) for _, values in choices) <= MAX_CLASSES:
+        combos = [dict(zip([k for k, _ in choices], vs, strict=True))
+                  for vs in product(*(values for _, values in choices))]  # fmt: skip
+    else:
+        combos = [{k: v} for k, values in choices for v in values]
+    out = []
+    for combo in combos:
+        data: dict[str, dict[str, Any]] = {}
+        for key, value in combo.items():
+            section, name = key.split(".")
+            data.setdefault(section, {})[name] = value
+        try:
+            out.append(Config.from_dict(data, base))
+        except ParameterError:
+            continue
+    return out or [base]
+
+
+def _read_by(key: str, outputs: tuple[str, ...], classes: list[Config]):
+    """(read, condition): whether some output of some class of cases reads ``key``; when
+    none does but one would with another value of a controlling key, the first such
+    (condition, controller's values in the study)."""
+    from ..params.conditional import CONDITIONS, key_value
+
+    section, name = key.split(".")
+    blocked = None
+    for cfg in classes:
+        for o in outputs:
+            reads = output_reads(o, cfg)
+            if not reads_key(reads, section, name):
+                continue
+            stop = next(
+                (c for c in CONDITIONS if c.key == key and c.applies(reads)
+                 and not c.reads_with(key_value(cfg, c.controller))),
+                None,
+            )  # fmt: skip
+            if stop is None:
+                return True, None
+            blocked = blocked or stop
+    if blocked is None:
+        return False, None
+    seen = tuple(dict.fromkeys(key_value(cfg, blocked.controller) for cfg in classes))
+    return False, (blocked, seen)
+
+
+def check_study_keys(
+    base: Config,
+    outputs: tuple[str, ...],
+    axes: tuple[Axis, ...] = (),
+    design: Design | None = None,
+) -> None:
+    """Refuse a key of the study that none of its cases reads (docs/cli.md, "Keys a
+    command reads"; docs/sweep.md): an axis or design variable (every case would hold the
+    same values), and a key of the base with a value other than its default that is not
+    swept (as ``dragonwing CMD`` refuses a flag it does not read). A key read only for some
+    values of another key (:data:`dragonwing.params.conditional.CONDITIONS`) is read by a
+    case whose controlling key allows it: an axis over ``pulse.shape`` makes
+    ``pulse.frequency`` read by its ``"sine"`` cases.
+
+    Raises
+    ------
+    ParameterError
+        Naming the key, its value, and the outputs (or the controlling key and the values
+        with which it is read).
+    """
+    from ..params.conditional import changed, key_value
+
+    classes = case_classes(base, axes, design)
+    swept = [a.key for a in axes] if design is None else [v.key for v in design.variables]
+    names = f"outputs.names = {list(outputs)}"
+    for key in swept:
+        read, blocked = _read_by(key, outputs, classes)
+        if read:
+            continue
+        if blocked is None:
             raise ParameterError(
-                "axis key", key, "a key some study output depends on (outputs.names = "
-                f"{list(outputs)} do not read it; docs/cli.md, 'Keys a command reads')",
+                "axis key", key, f"a key some study output depends on ({names} do not read it; "
+                "docs/cli.md, 'Keys a command reads')",
+            )  # fmt: skip
+        c, seen = blocked
+        raise ParameterError(
+            "axis key", key, f"a key some case reads: {names} read {key} only with {c.when} "
+            f"(the cases have {c.controller} = {', '.join(repr(v) for v in seen)}; docs/cli.md, "
+            "'Keys a command reads')",
+        )  # fmt: skip
+    for section, cls in SECTIONS.items():
+        if getattr(base, section) == cls():
+            continue
+        for f in fields(cls):
+            key = f"{section}.{f.name}"
+            if key in swept or not changed(base, key):
+                continue
+            read, blocked = _read_by(key, outputs, classes)
+            if read:
+                continue
+            value, default = key_value(base, key), key_value(Config(), key)
+            if blocked is None:
+                raise ParameterError(
+                    key, value, f"its default {default!r}, or left out: the study's {names} do "
+                    "not read it (docs/cli.md, 'Keys a command reads')",
+                )  # fmt: skip
+            c, seen = blocked
+            raise ParameterError(
+                key, value, f"its default {default!r}, or {c.when}: the study's {names} read "
+                f"{key} only with {c.when} (here {c.controller} = "
+                f"{', '.join(repr(v) for v in seen)}; docs/cli.md, 'Keys a command reads')",
             )  # fmt: skip
 
 
@@ -841,7 +971,7 @@ def loads_study(
                 "axis key", key, "a key some study output depends on (a [uvlm] key: with "
                 "base air.model = 'uvlm' and flapping outputs)"
             )  # fmt: skip
-    check_swept_keys(swept, tuple(outputs), base)
+    check_study_keys(base, tuple(outputs), tuple(axes), design)
     study = Study(
         base, tuple(axes), design, tuple(outputs), modes, name, chunk, max_cases, on_error, text,
         files=(base_file,) if base_file is not None else (),
