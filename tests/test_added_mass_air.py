@@ -91,7 +91,9 @@ def test_density_scaling_and_the_vacuum_limit():
 
 def test_default_is_the_vacuum_bit_for_bit():
     assert Config().air.added_mass == "none"
-    a, b = dw.modes(), dw.modes(air={"added_mass": "none", "density": 3.0})
+    a, b = dw.modes(), dw.modes(air={"added_mass": "none"})
+    with pytest.raises(ParameterError, match="air.density = 3.0 .* air.added_mass = 'strip'"):
+        dw.modes(air={"added_mass": "none", "density": 3.0})  # the vacuum reads no density
     assert np.array_equal(a.frequencies, b.frequencies)
     assert np.array_equal(a.frequencies, a.vacuum_frequencies)
     assert "added_mass" in field_docs("air")

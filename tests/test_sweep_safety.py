@@ -192,6 +192,7 @@ def test_an_output_equal_to_an_input_is_refused_even_with_overwrite(tmp_path, ca
     (tmp_path / "load.csv").write_text("t,p\n0,0\n0.001,5\n0.002,0\n")
     (tmp_path / "wing.nc").write_text("[plate]\nthickness = 4e-4\n")  # a TOML, oddly named
     text = QUICK + '[base]\nfile = "wing.nc"\n[base.pulse]\nshape = "file"\nfile = "load.csv"\n'
+    text += '[outputs]\nnames = ["max_tip"]\n'  # an output that reads the load file
     study = tmp_path / "s.toml"
     study.write_text(text)
     cwd = os.getcwd()

@@ -148,6 +148,8 @@ def output_reads(output: str, base: Config) -> tuple[str, ...]:
 #: Most representative cases :func:`case_classes` builds (a product of the values of the
 #: swept controlling keys); beyond, each swept controlling key is varied alone on the base.
 MAX_CLASSES = 512
+#: Most cases tried to make one class of cases a valid configuration.
+MAX_TRIES = 16
 
 
 def case_classes(
@@ -156,19 +158,24 @@ def case_classes(
     """One configuration per class of cases that read the same keys: the base with each
     combination of the values the study gives the controlling keys
     (:data:`dragonwing.params.conditional.CONTROLLERS`; of a random design, one drawn value
-    per pattern of its conditions), other axes at the base's values. A combination that is
-    not a valid configuration is left out (its cases fail by themselves); the base is
-    the one class of a study that sweeps no controlling key."""
-    from itertools import product
+    per pattern of its conditions), with the first values of the other axes (or draws of
+    the other variables) that make it a valid configuration. A combination no such case
+    makes valid is left out (its cases fail by themselves); the base is the one class of
+    a study that sweeps no controlling key."""
+    from itertools import islice, product
 
     from ..params.conditional import CONDITIONS, CONTROLLERS
 
     choices: list[tuple[str, tuple]] = []
-    for a in axes:
-        if a.key in CONTROLLERS:
-            choices.append((a.key, a.values))
-    if design is not None:
-        drawn = design.samples() if any(v.key in CONTROLLERS for v in design.variables) else {}
+    rests: list[dict[str, Any]] = [{}]  # the other keys' values, tried in turn
+    if design is None:
+        choices = [(a.key, a.values) for a in axes if a.key in CONTROLLERS]
+        other = [a for a in axes if a.key not in CONTROLLERS]
+        if other:
+            rests = [dict(zip([a.key for a in other], vs, strict=True))
+                     for vs in islice(product(*(a.values for a in other)), MAX_TRIES)]  # fmt: skip
+    else:
+        drawn = design.samples()
         for v in design.variables:
             if v.key not in CONTROLLERS:
                 continue
@@ -177,6 +184,10 @@ def case_classes(
             for value in drawn[v.name]:
                 picks.setdefault(tuple(c.reads_with(float(value)) for c in conds), float(value))
             choices.append((v.key, tuple(picks.values())))
+        other = [v for v in design.variables if v.key not in CONTROLLERS]
+        if other:
+            n = min(design.n, MAX_TRIES)
+            rests = [{v.key: float(drawn[v.name][i]) for v in other} for i in range(n)]
     if not choices:
         return [base]
     if math.prod(len(values) for _, values in choices) <= MAX_CLASSES:
@@ -186,14 +197,16 @@ def case_classes(
         combos = [{k: v} for k, values in choices for v in values]
     out = []
     for combo in combos:
-        data: dict[str, dict[str, Any]] = {}
-        for key, value in combo.items():
-            section, name = key.split(".")
-            data.setdefault(section, {})[name] = value
-        try:
-            out.append(Config.from_dict(data, base))
-        except ParameterError:
-            continue
+        for rest in rests:
+            data: dict[str, dict[str, Any]] = {}
+            for key, value in {**rest, **combo}.items():
+                section, name = key.split(".")
+                data.setdefault(section, {})[name] = value
+            try:
+                out.append(Config.from_dict(data, base))
+                break
+            except ParameterError:
+                continue
     return out or [base]
 
 
