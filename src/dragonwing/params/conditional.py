@@ -11,7 +11,7 @@ does not read the controlling key never varies it: ``damping.ratio`` depends on
 default (:func:`changed`) is refused when the controlling key makes it unread, on every path:
 the CLI (:func:`dragonwing.cli.app.refuse_unread`), the API's keyword sections
 (:func:`dragonwing.api.wing_model.configured`) and a study's base and axes
-(:func:`dragonwing.studies.study.check_study_keys`). The defaults are never refused, so the
+(``dragonwing.studies.study.check_study_keys``). The defaults are never refused, so the
 complete file that ``dragonwing config`` writes is accepted by every command.
 
 Conditions that hold only inside one command's own reading (the blade-element strips of
@@ -87,7 +87,10 @@ class Condition:
     @property
     def when(self) -> str:
         """The controller's values with which ``key`` is read, as text
-        (``pulse.shape = 'sine'``, ``pulse.shape other than 'file'``)."""
+        (``pulse.shape = 'sine'``, ``pulse.shape other than 'file'``, ``flapping.file
+        unset``)."""
+        if self.values == (None,):
+            return f"{self.controller} {'set' if self.invert else 'unset'}"
         shown = " or ".join(repr(v) for v in self.values)
         if self.invert:
             return f"{self.controller} other than {shown}"
@@ -105,6 +108,7 @@ class Condition:
 
 _SHAPED = ("triangle", "ramp-hold", "trapezoid")
 _NOT_FILE = ("file",)
+_SINE = "the sinusoidal angles, replaced by a kinematics file (refused by the solver too)"
 _ELASTIC = "the elastic wing's periodic solution and coupling (flight/run.py, flight/uvlm.py)"
 
 #: Every key read only for some values of another key (one entry per dependency; the
@@ -171,8 +175,7 @@ CONDITIONS: tuple[Condition, ...] = (
               why="flapping's free stream (refused by the solver too)"),
     # a measured cycle replaces the sinusoidal angles (flight/run.build_kinematics)
     *(
-        Condition(f"flapping.{k}", "flapping.file", (None,),
-                  why="the sinusoidal angles, which a kinematics file replaces")
+        Condition(f"flapping.{k}", "flapping.file", (None,), why=_SINE)
         for k in ("stroke_amplitude", "stroke_phase", "deviation_amplitude", "deviation_phase",
                   "pitch_mean", "pitch_amplitude", "pitch_phase")
     ),

@@ -128,7 +128,7 @@ def output_reads(output: str, base: Config) -> tuple[str, ...]:
     vocabulary of :func:`dragonwing.params.config.reads_key`), as the command computing it
     reads them (``static``, ``impulse``, ``lift``, ``flap``): a solver choice's branch
     (the Ritz terms or the Chang series') is the one ``base`` takes, so a study sweeping the
-    choice reads each branch in some of its cases (:func:`check_study_keys`)."""
+    choice reads each branch in some of its cases (``check_study_keys``)."""
     from ..params.config import MODAL_READS, RESPONSE_READS, flap_reads, lift_reads, static_reads
     from .batch import FLAP_OUTPUTS, OUTPUTS
 
