@@ -286,6 +286,7 @@ def test_study_base_paths_are_relative_to_the_study_folder(tmp_path, monkeypatch
     path.write_text(
         '[base.plate]\noutline = "wing.csv"\n[base.pulse]\nshape = "file"\n'
         'file = "series.csv"\n[[axis]]\nkey = "plate.thickness"\nvalues = [4e-4, 5e-4]\n'
+        '[outputs]\nnames = ["max_tip"]\n'  # an output that reads the load series
     )
     monkeypatch.chdir(tmp_path)
     study = load_study(path)
