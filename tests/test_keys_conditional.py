@@ -419,3 +419,19 @@ def test_the_cli_sweep_refuses_its_config_against_the_outputs(tmp_path, capsys):
     code = main(["sweep", str(study), "--config", str(cfg), "--out", str(tmp_path / "o.nc")])
     err = capsys.readouterr().err
     assert code == 2 and "air.density = 1.2" in err and "air.added_mass = 'strip'" in err
+
+
+def test_a_random_design_over_a_controlling_key_is_checked_on_its_draws():
+    """A design variable over ``load.duration_periods`` (never 0 in its draws): the base's
+    ``load.duration`` and an axis-like variable over it are read by no case."""
+    design = (
+        '[outputs]\nnames = ["max_tip"]\n[design]\nkind = "lhs"\nn = 8\n'
+        '[design.variables.p]\nkey = "load.duration_periods"\ndistribution = "uniform"\n'
+        "low = 0.1\nhigh = 1.0\n"
+    )
+    with pytest.raises(ParameterError, match="load.duration = 0.002 .*duration_periods = 0.0"):
+        loads_study("[base.load]\nduration = 0.002\n" + design)
+    variable = '[design.variables.t]\nkey = "load.duration"\ndistribution = "uniform"\n'
+    with pytest.raises(ParameterError, match="axis key = 'load.duration'"):
+        loads_study(design + variable + "low = 0.001\nhigh = 0.002\n")
+    loads_study(design)  # the controlling key alone: read

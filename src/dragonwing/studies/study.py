@@ -174,16 +174,19 @@ def case_classes(
         if other:
             rests = [dict(zip([a.key for a in other], vs, strict=True))
                      for vs in islice(product(*(a.values for a in other)), MAX_TRIES)]  # fmt: skip
-    else:
+    elif any(v.key in CONTROLLERS for v in design.variables):  # (drawn only then)
         drawn = design.samples()
         for v in design.variables:
             if v.key not in CONTROLLERS:
                 continue
+            values = np.asarray(drawn[v.name], float)
             conds = [c for c in CONDITIONS if c.controller == v.key]
-            picks: dict[tuple, float] = {}
-            for value in drawn[v.name]:
-                picks.setdefault(tuple(c.reads_with(float(value)) for c in conds), float(value))
-            choices.append((v.key, tuple(picks.values())))
+            pattern = np.stack(
+                [np.isin(values, [x for x in c.values if x is not None]) != c.invert
+                 for c in conds] or [np.zeros(values.size, bool)], axis=1,
+            )  # fmt: skip
+            _, first = np.unique(pattern, axis=0, return_index=True)
+            choices.append((v.key, tuple(float(values[i]) for i in sorted(first))))
         other = [v for v in design.variables if v.key not in CONTROLLERS]
         if other:
             n = min(design.n, MAX_TRIES)
