@@ -340,8 +340,10 @@ def impact(config: Config, solution) -> Impact:
     vel[..., 2] = v.reshape(n, *m.points.shape[:2])
     v_inf = np.array([0.0, air.inflow_speed, 0.0])
     core = u.core_radius * m.mean_chord
+    # no Kutta-Joukowski segment forces: the impact reports the Bernoulli lift alone, and
+    # the segments' velocities (the wake's at every bound segment) were half of its time
     h = simulate(pts, vel, t, v_inf, air.density, wake_rows=u.wake_rows, core=core, wake=u.wake,
-                 moment_point=m.points[0, 0])  # fmt: skip
+                 kutta_joukowski=False, moment_point=m.points[0, 0])  # fmt: skip
     lift = -h.force[:, 2]
     eq31 = lift_history(
         _Modes(solution, k), t, air.inflow_speed, air.density, config.lift.chord,
