@@ -69,23 +69,49 @@ class UvlmLiftComparison:
     verdict: str = ""
 
 
-def compute(config: Config | None = None) -> UvlmLiftComparison:
-    """The paper's impact (default: the paper's plate, pulse and u0; ``[uvlm]`` as given)."""
-    from .. import api
-    from ..aero.lift import lift_history
-    from ..aero.uvlm.cases import _Modes
+def _paper_case(cfg: Config) -> bool:
+    """Whether ``cfg`` is the case of the mesh study (docs/uvlm.md): the default
+    configuration in every key the impact reads, up to the window's resolution."""
+    from ..aero.lift import check_lift
 
-    cfg = config if config is not None else Config()
-    r = api.respond(cfg)
-    res = api.uvlm_lift(r)
+    ref = check_lift(Config())
+    keys = ("plate", "load", "initial", "discretisation", "time", "damping", "pulse",
+            "distribution", "uvlm")  # fmt: skip
+    air = ("density", "inflow_speed", "added_mass")
+    lift = ("chord", "span_points")
+    return (
+        all(getattr(cfg, k) == getattr(ref, k) for k in keys)
+        and all(getattr(cfg.air, k) == getattr(ref.air, k) for k in air)
+        and all(getattr(cfg.lift, k) == getattr(ref.lift, k) for k in lift)
+    )
+
+
+def compute(config: Config | None = None) -> UvlmLiftComparison:
+    """The paper's impact (default: the paper's plate, pulse and u0; ``[uvlm]`` as given).
+
+    The numbers of ``dw.uvlm_lift`` and ``dragonwing lift --air-model uvlm`` for the same
+    configuration (the same functions: :func:`dragonwing.model.impulse_solution`, then
+    :func:`dragonwing.aero.uvlm.cases.impact`), without the API's imports (the
+    reproduction's process has the model loaded, not the API). Raises
+    :class:`~dragonwing.errors.ParameterError` for what the lift or the lattice refuses.
+    """
+    from ..aero.lift import check_lift, lift_history
+    from ..aero.uvlm.cases import _Modes, impact
+    from ..model import impulse_solution
+    from ..threads import blas_threads
+
+    cfg = check_lift(config if config is not None else Config())
+    with blas_threads():
+        sol = impulse_solution(cfg)
+        res = impact(cfg, sol)
     s = dict(res.summary)
     k = np.asarray(s["modes"])
-    air = r.config.air
+    air = cfg.air
     _, _, sv, sa = lift_history(
-        _Modes(r.solution, k), res.times, air.inflow_speed, air.density,
-        r.config.lift.chord, r.config.lift.span_points,
+        _Modes(sol, k), res.times, air.inflow_speed, air.density, cfg.lift.chord,
+        cfg.lift.span_points,
     )  # fmt: skip
-    b = r.config.plate.width
+    b = cfg.plate.width
     circ = np.pi * air.density * b * air.inflow_speed * sv
     added = 0.25 * np.pi * air.density * b * b * sa
     ratio = s["peak_ratio_uvlm_to_eq31"]
@@ -106,7 +132,7 @@ def compute(config: Config | None = None) -> UvlmLiftComparison:
         f"one, rms), which the finite span cuts less."
     )
     mesh = (s["chordwise_panels"], s["spanwise_panels"])
-    if mesh == DEFAULT_MESH and s["modes"] == [0] and ratio:
+    if mesh == DEFAULT_MESH and s["modes"] == [0] and ratio and _paper_case(cfg):
         s["mesh_error_of_peak_ratio"] = ratio / PEAK_RATIO_LIMIT - 1.0
         verdict += (
             f" Mesh error: this {mesh[0]} x {mesh[1]} ratio is "

@@ -137,8 +137,30 @@ class Lattice:
         return 0.5 * (q[:, :-1] + q[:, 1:])
 
 
+def _cross(a, b) -> np.ndarray:
+    """a x b over the last axis (of length 3), broadcast: ``np.cross``'s arithmetic (the
+    same bits) without its overheads, which on the lattice's small arrays were most of
+    its time (the impact calls it some eight times a step)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    np.subtract(a1 * b2, a2 * b1, out=out[..., 0])
+    np.subtract(a2 * b0, a0 * b2, out=out[..., 1])
+    np.subtract(a0 * b1, a1 * b0, out=out[..., 2])
+    return out
+
+
+def _norm(v) -> np.ndarray:
+    """|v| over the last axis (of length 3): ``np.linalg.norm(v, axis=-1)``'s sum in its
+    order (the same bits), without its overheads."""
+    v = np.asarray(v, dtype=float)
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    return np.sqrt(x * x + y * y + z * z)
+
+
 def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    n = np.linalg.norm(v, axis=-1)
+    n = _norm(v)
     with np.errstate(invalid="ignore", divide="ignore"):
         return v / n[..., None], n
 
@@ -152,10 +174,10 @@ def lattice(points, trailing_offset: float | None = None) -> Lattice:
     r = ring_corners(p, trailing_offset)
     d1 = r[1:, 1:] - r[:-1, :-1]
     d2 = r[:-1, 1:] - r[1:, :-1]
-    normal, _ = _unit(np.cross(d2, d1))
+    normal, _ = _unit(_cross(d2, d1))
     g1 = p[1:, 1:] - p[:-1, :-1]
     g2 = p[:-1, 1:] - p[1:, :-1]
-    area = 0.5 * np.linalg.norm(np.cross(g2, g1), axis=-1)
+    area = 0.5 * _norm(_cross(g2, g1))
     q = p[:-1] + 0.75 * (p[1:] - p[:-1])
     colloc = 0.5 * (q[:, :-1] + q[:, 1:])
     dc = 0.5 * ((p[1:, :-1] - p[:-1, :-1]) + (p[1:, 1:] - p[:-1, 1:]))

@@ -62,7 +62,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .biot_savart import induced_velocity, unit_velocities
-from .geometry import Lattice, incidence, lattice, segments
+from .geometry import Lattice, _cross, _norm, incidence, lattice, segments
 
 __all__ = ["StepLoads", "Stepper", "UvlmHistory", "at_step_time", "simulate", "steady"]
 
@@ -144,6 +144,11 @@ def _rigidly_moved(p, q) -> bool:
     size = float(np.abs(qc).max())
     if size == 0.0 or RIGID_TOLERANCE < 0.0:
         return False
+    # a rigid motion keeps each point's distance from the centroid: a grid that changes
+    # one by more than the fit below allows (sqrt(3) tol size, each point's distance) is
+    # not one, and needs no SVD (a deforming wing, every step: the same answer, sooner)
+    if np.abs(_norm(pc) - _norm(qc)).max() > 4.0 * RIGID_TOLERANCE * size:
+        return False
     u, _, vt = np.linalg.svd(qc.T @ pc)
     d = np.sign(np.linalg.det(u @ vt))  # a proper rotation: no reflection
     rot = u @ np.diag([1.0, 1.0, d]) @ vt
@@ -188,10 +193,10 @@ def _loads(lat, gamma, dgdt, q, rho, shed=None, origin=None):
     te = 0.5 * (r[-1, :-1] + r[-1, 1:]) - o
     centre = 0.25 * (r[:-1, :-1] + r[1:, :-1] + r[1:, 1:] + r[:-1, 1:]) - o
     moment = (
-        np.cross(lead, bound[..., None] * an).sum(axis=(0, 1))
-        + np.cross(te, trailing[-1][:, None] * an[-1]).sum(axis=0)
-        + np.cross(lat.collocation - o, span[..., None] * an).sum(axis=(0, 1))
-        + np.cross(centre, unsteady[..., None] * an).sum(axis=(0, 1))
+        _cross(lead, bound[..., None] * an).sum(axis=(0, 1))
+        + _cross(te, trailing[-1][:, None] * an[-1]).sum(axis=0)
+        + _cross(lat.collocation - o, span[..., None] * an).sum(axis=(0, 1))
+        + _cross(centre, unsteady[..., None] * an).sum(axis=(0, 1))
     )
     return dp, dp[..., None] * an, moment
 
@@ -203,7 +208,7 @@ def _ring_area(lat) -> np.ndarray:
     r = lat.corners
     d1 = r[1:, 1:] - r[:-1, :-1]
     d2 = r[:-1, 1:] - r[1:, :-1]
-    return 0.5 * np.linalg.norm(np.cross(d2, d1), axis=-1)
+    return 0.5 * _norm(_cross(d2, d1))
 
 
 def at_step_time(half, previous_half):
