@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import io
+import json
 import os
 import signal
 import subprocess
@@ -25,17 +26,25 @@ from _procs import descendants as _descendants
 from _procs import running as _running
 from dragonwing.cli import main
 from dragonwing.errors import ParameterError
-from dragonwing.paper import _render, modeshapes, t0_study, table1, table2, u0_fit
+from dragonwing.paper import _render, modeshapes, t0_study, table1, table2, u0_fit, uvlm_lift
 from dragonwing.paper._figures import Curve, FigureData
 from dragonwing.paper.report import FIGURES, INCOMPLETE, OUTPUTS, reproduce
-from dragonwing.params import Config, Discretisation, TimeWindow
+from dragonwing.params import Config, Discretisation, TimeWindow, Uvlm
 
-SMALL = "[discretisation]\nnx = 5\nny = 3\n[time]\nsamples = 401\n"
+#: A small run (its vortex lattice 2 x 6 panels: [uvlm] takes effect in the report).
+SMALL = (
+    "[discretisation]\nnx = 5\nny = 3\n[time]\nsamples = 401\n"
+    "[uvlm]\nchordwise_panels = 2\nspanwise_panels = 6\n"
+)
 HAS_PROC = Path("/proc/self/stat").exists()
 
 
 def _small() -> Config:
-    return Config(discretisation=Discretisation(nx=5, ny=3), time=TimeWindow(samples=401))
+    return Config(
+        discretisation=Discretisation(nx=5, ny=3),
+        time=TimeWindow(samples=401),
+        uvlm=Uvlm(chordwise_panels=2, spanwise_panels=6),
+    )
 
 
 def _snapshot(folder: Path) -> dict[str, tuple[bytes, int]]:
@@ -71,6 +80,54 @@ def done(tmp_path_factory):
 def test_a_run_writes_exactly_its_outputs(done):
     out, _ = done
     assert set(_snapshot(out)) == set(OUTPUTS)  # the marker is gone, nothing else
+
+
+def test_the_report_has_the_lattice_section_with_the_numbers_of_lift_and_the_api(done, capsys):
+    """One number, two paths (issue 17, item 3c): the report's section on Eq. 31 against
+    the vortex lattice, its figure and data file carry the numbers of ``dragonwing lift
+    --air-model uvlm --json`` and ``dw.uvlm_lift`` for the run's configuration (the
+    file's [uvlm] mesh included: 2 x 6 panels, where no mesh error is quoted)."""
+    import dragonwing as dw
+    from dragonwing.config import load
+
+    out, cfg = done
+    capsys.readouterr()
+    assert main(["lift", "--air-model", "uvlm", "--json", "--config", str(cfg)]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    api = dw.uvlm_lift(load(cfg))
+    cmp = uvlm_lift.compute(load(cfg))
+    for key, value in api.summary.items():
+        assert cli[key] == value == cmp.summary[key], key
+    assert cli["lift_N"] == api.lift.tolist() == cmp.lift_uvlm.tolist()
+    assert cli["lift_eq31_N"] == cmp.lift_eq31.tolist()
+    md = (out / "report.md").read_text()
+    assert md.index("## Figures 7-15") < md.index("## The paper's lift against the vortex")
+    assert f"**Verdict.** {cmp.verdict}" in md and "above the vortex lattice's" in md
+    assert f"| peak ratio UVLM / Eq. 31 | {cli['peak_ratio_uvlm_to_eq31']:.4f} |" in md
+    assert f"| {cli['rms_difference_to_eq31_rms']:.4f} |" in md
+    assert "2 x 6 panels" in md and "not quoted" in md and "(this run's)" not in md
+    assert "![Eq. 31 against the vortex lattice" in md
+    html = (out / "report.html").read_text()
+    assert '<img alt="Eq. 31 against the vortex lattice' in html and "Mesh error" not in html
+    rows = (out / "data" / "uvlm_lift.csv").read_text().splitlines()
+    assert rows[0] == "t_s,lift_uvlm_N,lift_eq31_N,lift_eq31_circulatory_N,lift_eq31_added_mass_N"
+    got = np.array([[float(v) for v in r.split(",")] for r in rows[1:]])
+    assert [f"{v:.9g}" for v in got[:, 1]] == [f"{v:.9g}" for v in cli["lift_N"]]
+    assert [f"{v:.9g}" for v in got[:, 2]] == [f"{v:.9g}" for v in cli["lift_eq31_N"]]
+    np.testing.assert_allclose(got[:, 3] + got[:, 4], got[:, 2], rtol=1e-7, atol=1e-15)
+    assert (out / "figures" / "uvlm_lift.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_lattice_keys_are_checked_before_any_output(tmp_path, capsys):
+    """[uvlm] is the report's (its flapping keys are refused by name) and is checked with
+    the rest, before any work: a step beyond the wake's limit exits 2, nothing written."""
+    for body, name in (("cycles = 2", "uvlm.cycles"), ("time_step = 1.0", "uvlm.time_step")):
+        cfg = tmp_path / "bad.toml"
+        cfg.write_text(f"[uvlm]\n{body}\n")
+        out = tmp_path / "res"
+        code, stdout, err = _run(capsys, "reproduce", "--config", str(cfg), "--out", str(out))
+        assert code == 2 and stdout == "" and err.count("\n") == 1 and name in err, err
+        assert not out.exists()
 
 
 def test_a_second_run_on_the_folder_is_refused(done, capsys):
@@ -147,6 +204,7 @@ def jobs() -> dict[str, tuple[str, object]]:
         "modes": ("modeshapes", modeshapes.compute(cfg)),
         "u0_fit": ("u0_fit", u0_fit.compute(cfg)),
         "t0_study": ("t0_study", t0_study.compute(cfg, fractions=[0.5, 1.0])),
+        "uvlm_lift": ("uvlm_lift", uvlm_lift.compute(cfg)),
     }
     for modname in FIGURES.values():
         out[modname] = (

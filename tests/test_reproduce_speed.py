@@ -21,7 +21,10 @@ from _procs import descendants as _descendants
 from _procs import running as _running
 from dragonwing.paper import _render
 
-SMALL = "[discretisation]\nnx = 5\nny = 3\n[time]\nsamples = 401\n"
+SMALL = (
+    "[discretisation]\nnx = 5\nny = 3\n[time]\nsamples = 401\n"
+    "[uvlm]\nchordwise_panels = 2\nspanwise_panels = 6\n"
+)
 HAS_PROC = Path("/proc/self/stat").exists()
 
 

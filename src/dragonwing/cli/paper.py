@@ -91,13 +91,15 @@ COMMANDS = (
         # the paper's cases fix p0 and v_l, and exclude the weight and w_l
         (*DISCRETISATION, "t0", *WINDOW, *LIFT),
         _reproduce_arguments,
-        # its cells set p0 and v_l; the rest is read (or refused by name: the weight, w_l)
+        # its cells set p0 and v_l; the rest is read (or refused by name: the weight, w_l);
+        # [uvlm] by the report's vortex-lattice section, but for the flapping keys
         reads=(
             "*",
             "!load.pressure",
             "!initial.velocity_gradient",
             "!flapping",
-            "!uvlm",
+            "!uvlm.cycles",
+            "!uvlm.coupling_tolerance",
             "!air.inflow_angle",
         ),
     ),

@@ -247,7 +247,7 @@ def _warm_up() -> None:
 
     from ..viz import modes  # noqa: F401  (the mode-shape plot)
 
-    for name in ("modeshapes", "t0_study", "table1", "table2", "u0_fit"):
+    for name in ("modeshapes", "t0_study", "table1", "table2", "u0_fit", "uvlm_lift"):
         importlib.import_module(f"{__package__}.{name}")
     for number in range(7, 16):
         importlib.import_module(f"{__package__}.fig{number:02d}")

@@ -8,7 +8,9 @@ Writes into the output folder (default ``./dragonwing-results``)::
     tables/t0_study.csv             the t0 study
     figures/fig07.png ... fig15.png, u0_fit.png, t0_study.png, table1.png, table2.png
     figures/modes.png               the plate's first six mode shapes
+    figures/uvlm_lift.png           Eq. 31 against the vortex lattice (the impact)
     data/figNN.csv                  every plotted series
+    data/uvlm_lift.csv              both lifts and Eq. 31's two terms on the lattice's steps
     config.toml                     the resolved configuration
 
 Each file is written whole or not at all (temporary file, then rename); other
@@ -49,6 +51,7 @@ from . import (
     table1,
     table2,
     u0_fit,
+    uvlm_lift,
 )
 
 __all__ = ["FIGURES", "INCOMPLETE", "OUTPUTS", "ReproduceResult", "reproduce"]
@@ -187,6 +190,11 @@ def _preflight(cfg: Config, out_dir, key: str = "out_dir") -> None:
 
     check_paper_load(cfg, "the reproduction")
     _lift(case(cfg, *next(iter(PAPER_CELLS))))  # the window, readings and basis work
+    from ..aero.lift import check_lift
+    from ..aero.uvlm.cases import impact_steps
+
+    lifted = check_lift(cfg)  # the vortex lattice's section: its mesh and steps
+    impact_steps(lifted, impulse_solution(lifted))
 
 
 def _gravity_evidence(base: Config) -> dict[str, float]:
@@ -313,8 +321,10 @@ OUTPUTS = (
     "tables/u0_sensitivity.csv",
     "tables/t0_study.csv",
     *(f"data/{m}.csv" for m in FIGURES.values()),
+    "data/uvlm_lift.csv",
     *(f"figures/{name}.png" for name in ("table1", "table2", "modes", "u0_fit", "t0_study")),
     *(f"figures/{m}.png" for m in FIGURES.values()),
+    "figures/uvlm_lift.png",
     "config.toml",
     "report.md",
     "report.html",
@@ -362,6 +372,14 @@ def _run(cfg, out, say, renderer, files, seconds, t0_fractions, cpu) -> Reproduc
         write(f"data/{modname}.csv", data.to_csv())
         renderer.submit(f"figures/{modname}.png", modname, data)
     done("figures 7-15")
+
+    # Eq. 31 against the vortex lattice on the same response (its figure renders while
+    # the studies compute)
+    stage("uvlm lift")
+    uvlm = uvlm_lift.compute(cfg)
+    write("data/uvlm_lift.csv", uvlm.to_csv())
+    renderer.submit("figures/uvlm_lift.png", "uvlm_lift", uvlm)
+    done("uvlm lift")
 
     stage("u0 study")
     fit = u0_fit.compute(cfg)
@@ -417,8 +435,10 @@ def _run(cfg, out, say, renderer, files, seconds, t0_fractions, cpu) -> Reproduc
         "gravity": gravity,
         "t0_study": study.summary(),
         "first_frequency_hz": float(modes.frequencies_hz[0]),
+        "uvlm_lift": {k: v for k, v in uvlm.summary.items() if k != "air_model"}
+        | {"verdict": uvlm.verdict},
     }
-    md = _markdown(cfg, t1, t2, fit, gravity, study, modes, sens)
+    md = _markdown(cfg, t1, t2, fit, gravity, study, modes, sens, uvlm)
     resolved = dumps(cfg, header="Resolved configuration of this dragonwing reproduce run.")
     html_page = _html_page(md)  # parsed while the figures render
 
@@ -487,7 +507,82 @@ def _fmt(x: float, digits: int = 4) -> str:
     return f"{x:.{digits}f}"
 
 
-def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
+def _uvlm_markdown(cmp: uvlm_lift.UvlmLiftComparison, modes) -> list[str]:
+    """The report's section on Eq. 31 against the vortex lattice (issue 17, item 3c)."""
+    s = cmp.summary
+    mesh = (s["chordwise_panels"], s["spanwise_panels"])
+    names = ", ".join(
+        f"{k + 1} ({modes.frequencies_hz[k]:.1f} Hz, {modes.kinds[k]})" for k in s["modes"]
+    )
+    err = s.get("mesh_error_of_peak_ratio")
+    rows = [
+        ("peak of L(t), Eq. 31 [N] (at t [ms])",
+         f"{s['lift_peak_eq31_N']:.4g} ({1e3 * s['time_of_lift_peak_eq31_s']:.4f})"),
+        ("peak of the lattice's lift [N] (at t [ms])",
+         f"{s['lift_peak_N']:.4g} ({1e3 * s['time_of_lift_peak_s']:.4f})"),
+        ("peak ratio UVLM / Eq. 31", f"{s['peak_ratio_uvlm_to_eq31']:.4f}"),
+        ("rms of the difference / rms of Eq. 31", f"{s['rms_difference_to_eq31_rms']:.4f}"),
+        ("reduced frequency of mode 1, k = omega_1 b / (2 u0)",
+         f"{s['reduced_frequency_mode1']:.3f}"),
+        ("modulus of Theodorsen's C(k)", f"{s['theodorsen_abs_mode1']:.3f}"),
+        ("aspect ratio l / b; Helmbold's lift slope / 2 pi",
+         f"{s['aspect_ratio']:.3f}; {s['helmbold_over_2pi']:.3f}"),
+        ("Eq. 31's added-mass term / its circulatory term (rms)",
+         f"{s['eq31_added_mass_rms_over_circulatory_rms']:.3f}"),
+        (f"mesh error of the peak ratio against its limit {uvlm_lift.PEAK_RATIO_LIMIT}",
+         f"{100 * err:+.1f} %" if err is not None else
+         "not quoted (the mesh study is of the default configuration and mesh)"),
+    ]  # fmt: skip
+    study = uvlm_lift.MESH_STUDY
+    (_, _, r1, _), (_, _, r2, _), (_, _, r3, _) = study[0], study[1], study[-1]
+    rate = (r2 - r3) / (r1 - r2)
+    limit_rate = r3 - (r2 - r3) * rate / (1.0 - rate)
+    trend = [
+        (f"{nc} x {ns}" + (" (this run's)" if (nc, ns) == mesh and err is not None else ""),
+         f"{ratio:.3f}", f"{rms:.3f}")
+        for nc, ns, ratio, rms in study
+    ]  # fmt: skip
+    trend.append(("limit (Richardson, first order)", f"{uvlm_lift.PEAK_RATIO_LIMIT:.3f}", "-"))
+    return [
+        "## The paper's lift against the vortex lattice (UVLM)",
+        "",
+        "Eq. 31 is quasi-steady and two-dimensional: each spanwise strip has, at once, the "
+        "thin-airfoil circulation of its own velocity (no wake), plus the strip's added "
+        "mass. The unsteady vortex lattice (`docs/uvlm.md`) moves its panels with the same "
+        f"pulse response, read on mode(s) {names}, in the stream u0 = "
+        f"{s['inflow_speed_m_s']:g} m/s: {mesh[0]} x {mesh[1]} panels (chord x span), "
+        f"{s['steps']} steps of {1e3 * s['time_step_s']:.4g} ms, a {s['wake']} wake of "
+        f"{s['wake_rings']} rings at the end; Eq. 31 of the same modes on the same steps "
+        "beside it (the first step, the start of v_l from rest, is left out of both peaks; "
+        "a peak is the largest value over the window, at the time in the table). "
+        "The same numbers as `dragonwing lift --air-model uvlm --json` and `dw.uvlm_lift` "
+        "for this run's configuration.",
+        "",
+        f"**Verdict.** {cmp.verdict}",
+        "",
+        _md_table(["quantity", "value"], rows),
+        "",
+        "The mesh trend of the peak ratio (the impact's mesh study, `docs/uvlm.md`: the "
+        "default configuration, 40 steps per period, where the steps are converged to "
+        "0.2 %):",
+        "",
+        _md_table(["panels (chord x span)", "peak ratio UVLM / Eq. 31", "rms difference"], trend),
+        "",
+        f"Halving both panel sizes moves the ratio by {r1 - r2:.3f}, then by {r2 - r3:.3f}: "
+        f"the differences fall by {rate:.2f}, slower than first order, so the limit "
+        f"{uvlm_lift.PEAK_RATIO_LIMIT} (2 r(8 x 24) - r(4 x 12)) is uncertain by a few per "
+        f"cent ({limit_rate:.2f} with the observed rate). Eq. 31's peak is "
+        f"{1 / r2 - 1:.0%} above the lattice's at the default mesh and about "
+        f"{1 / uvlm_lift.PEAK_RATIO_LIMIT - 1:.0%} (up to {1 / limit_rate - 1:.0%}) above "
+        "it in the mesh limit. The histories: `data/uvlm_lift.csv` (the lattice's lift, "
+        "Eq. 31 and its circulatory and added-mass terms [N] at t [s]).",
+        "",
+        "![Eq. 31 against the vortex lattice on the same response](figures/uvlm_lift.png)",
+        "",
+    ]
+
+
+def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens, uvlm) -> str:
     d, air, lift, load = cfg.discretisation, cfg.air, cfg.lift, cfg.load
     s = study.summary()
     T = study.period
@@ -730,6 +825,7 @@ def _markdown(cfg, t1, t2, fit, gravity, study, modes, sens) -> str:
     ]
     for n, modname in FIGURES.items():
         lines += [f"![Fig. {n}](figures/{modname}.png)", ""]
+    lines += _uvlm_markdown(uvlm, modes)
     forms_text = "best misfit per form: " + ", ".join(
         f"`{r.form}` {100 * r.rms_rel_error:.2f} %" for r in form_order
     )

@@ -20,8 +20,11 @@ the peak ratio UVLM / Eq. 31 is 0.900, 0.850, 0.813 at 2 x 6, 4 x 12, 8 x 24 pan
 (issue 17's load fix: the trailing-edge segment and the rings' own areas in dGamma/dt;
 before it 1.029, 0.903, 0.835), Richardson's first-order limit :data:`PEAK_RATIO_LIMIT` =
 0.776; the default's ratio is 10 % above it. The differences fall by 0.74, slower than
-first order, so the limit is uncertain by a few per cent (0.71 with that rate). Not wired
-into the reproduction report (the lead's call).
+first order, so the limit is uncertain by a few per cent (0.71 with that rate).
+``dragonwing reproduce`` puts it in its report (the section "The paper's lift against the
+vortex lattice", ``figures/uvlm_lift.png``, ``data/uvlm_lift.csv``). This module's level
+imports numpy alone: the report's render processes import it for :func:`plot`, and never
+SciPy.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ import numpy as np
 
 from ..params import Config
 
-__all__ = ["PEAK_RATIO_LIMIT", "UvlmLiftComparison", "compute", "plot"]
+__all__ = ["MESH_STUDY", "PEAK_RATIO_LIMIT", "UvlmLiftComparison", "compute", "plot"]
 
 #: The peak ratio UVLM / Eq. 31 of the paper's impact (mode 1) in the mesh limit:
 #: Richardson's extrapolation 2 r(8 x 24) - r(4 x 12) of docs/uvlm.md's mesh study
@@ -40,6 +43,17 @@ __all__ = ["PEAK_RATIO_LIMIT", "UvlmLiftComparison", "compute", "plot"]
 PEAK_RATIO_LIMIT = 0.776
 #: The mesh of that study's default row, the only one the limit is quoted against.
 DEFAULT_MESH = (4, 12)
+#: The impact's mesh study (docs/uvlm.md, "The paper's impact"; measured with ``dragonwing
+#: lift --air-model uvlm --chordwise-panels NC --spanwise-panels NS --json`` on the
+#: default configuration, 40 steps per period, after issue 17's load fix): (chordwise,
+#: spanwise panels, peak ratio UVLM / Eq. 31, rms difference / rms of Eq. 31).
+MESH_STUDY = (
+    (2, 6, 0.900, 0.179),
+    (4, 12, 0.850, 0.233),
+    (4, 24, 0.829, 0.247),
+    (8, 12, 0.833, 0.257),
+    (8, 24, 0.813, 0.271),
+)
 
 
 @dataclass(frozen=True)
@@ -67,6 +81,15 @@ class UvlmLiftComparison:
     lift_eq31_added_mass: np.ndarray
     summary: dict = field(default_factory=dict)
     verdict: str = ""
+
+    def to_csv(self) -> str:
+        """CSV ``t_s,lift_uvlm_N,lift_eq31_N,lift_eq31_circulatory_N,lift_eq31_added_mass_N``,
+        one row a step (9 significant digits, as the report's other data files)."""
+        cols = (self.times, self.lift_uvlm, self.lift_eq31, self.lift_eq31_circulatory,
+                self.lift_eq31_added_mass)  # fmt: skip
+        rows = zip(*(np.asarray(c).tolist() for c in cols), strict=True)
+        head = "t_s,lift_uvlm_N,lift_eq31_N,lift_eq31_circulatory_N,lift_eq31_added_mass_N\n"
+        return head + "".join(",".join(f"{v:.9g}" for v in r) + "\n" for r in rows)
 
 
 def _paper_case(cfg: Config) -> bool:
@@ -122,7 +145,8 @@ def compute(config: Config | None = None) -> UvlmLiftComparison:
     off = (1.0 / ratio - 1.0) if ratio else float("nan")
     verdict = (
         f"Eq. 31's peak lift is {abs(off):.0%} {'above' if off > 0 else 'below'} the vortex "
-        f"lattice's on the same response (mode(s) {s['modes']}; the histories differ by "
+        f"lattice's on the same response (mode(s) {', '.join(str(m + 1) for m in s['modes'])}; "
+        f"the histories differ by "
         f"{s['rms_difference_to_eq31_rms']:.0%} rms). Why: at the first mode's reduced "
         f"frequency k = {s['reduced_frequency_mode1']:.2g} the wake halves the circulatory "
         f"lift (|C(k)| = {s['theodorsen_abs_mode1']:.2f}) and the aspect ratio "

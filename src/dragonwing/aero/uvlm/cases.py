@@ -19,7 +19,16 @@ from ...params import MAX_WAKE_STRETCH, Config
 from .geometry import flat_grid
 from .solver import UvlmHistory, simulate, steady
 
-__all__ = ["FixedWing", "Impact", "Mesh", "fixed_wing", "impact", "mesh", "time_step"]
+__all__ = [
+    "FixedWing",
+    "Impact",
+    "Mesh",
+    "fixed_wing",
+    "impact",
+    "impact_steps",
+    "mesh",
+    "time_step",
+]
 
 #: Most steps of one run (each keeps its wake: memory and time grow with the steps).
 MAX_STEPS = 20_000
@@ -300,16 +309,13 @@ class _Modes:
         return self._solution.projected(times, shapes, derivatives, self.active if k is None else k)
 
 
-def impact(config: Config, solution) -> Impact:
-    """The paper's impact with the vortex lattice: the panels move with the modal
-    deflection w(x, y, t) of ``solution`` (a :class:`~dragonwing.dynamics.modal.ModalResponse`
-    of ``config``, resolved window), read on its ``uvlm.modes`` lowest active modes, in the
-    stream ``air.inflow_speed`` at zero angle of attack; the Eq. 31 lift of the same modes
-    on the same times beside it (both resolve the fastest mode kept with
-    ``uvlm.steps_per_cycle`` steps per period: the lift's added-mass term weighs each mode's
-    acceleration, and an unresolved mode would make the peaks a matter of sampling)."""
+def impact_steps(config: Config, solution) -> tuple[Mesh, np.ndarray, float, np.ndarray]:
+    """What :func:`impact` runs on, checked (cheap: no lattice is solved): the mesh, the
+    lowest ``uvlm.modes`` active modes of ``solution`` (indices), the step dt [s] and the
+    step times [s], shape (n,). Raises :class:`~dragonwing.errors.ParameterError` for what
+    the impact refuses (a strip added mass beside the lattice's own, a flapping key, a mesh
+    the planform cannot take, a step beyond the wake's limit, too many steps)."""
     from ...params import Uvlm
-    from ..lift import lift_history
 
     u, air = config.uvlm, config.air
     if getattr(air, "added_mass", "none") != "none":  # the lattice carries the air's
@@ -324,13 +330,28 @@ def impact(config: Config, solution) -> Impact:
                 "impact (a key of dragonwing flap)"
             )  # fmt: skip
     m = mesh(config)
-    modes = solution.modes
     k = np.sort(np.asarray(solution.active))[: u.modes]  # the lowest active modes
-    period = float(modes.periods_s[k[-1]])  # of the fastest mode kept
+    period = float(solution.modes.periods_s[k[-1]])  # of the fastest mode kept
     dt = time_step(config, m, period)
     end = float(config.time.end)
     n = _steps(end, dt, "uvlm.time_step", u.time_step if u.time_step is not None else dt)
-    t = np.arange(n) * dt
+    return m, k, dt, np.arange(n) * dt
+
+
+def impact(config: Config, solution) -> Impact:
+    """The paper's impact with the vortex lattice: the panels move with the modal
+    deflection w(x, y, t) of ``solution`` (a :class:`~dragonwing.dynamics.modal.ModalResponse`
+    of ``config``, resolved window), read on its ``uvlm.modes`` lowest active modes, in the
+    stream ``air.inflow_speed`` at zero angle of attack; the Eq. 31 lift of the same modes
+    on the same times beside it (both resolve the fastest mode kept with
+    ``uvlm.steps_per_cycle`` steps per period: the lift's added-mass term weighs each mode's
+    acceleration, and an unresolved mode would make the peaks a matter of sampling)."""
+    from ..lift import lift_history
+
+    u, air = config.uvlm, config.air
+    m, k, dt, t = impact_steps(config, solution)
+    n, modes = t.size, solution.modes
+    period = float(modes.periods_s[k[-1]])  # of the fastest mode kept
     xy = m.points[..., :2].reshape(-1, 2)
     shapes = modes.system.basis.values(xy[:, 0], xy[:, 1]) @ modes.vectors[:, k]
     _, w, v, _a = solution.projected(t, shapes, derivatives=2, k=k)
