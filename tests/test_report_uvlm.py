@@ -51,3 +51,20 @@ def test_the_report_makes_no_call_large_enough_for_numba(default):
     # a step: the influence matrix of the deformed grid (94 steps) and the wake's velocity
     # at the collocation points (the 93 after the first): nothing else
     assert len(pairs) == 94 + 93
+
+
+def test_the_verdict_follows_the_numbers():
+    """The report runs on any configuration (``--u0``, ``[uvlm]``): at u0 = 40 m/s (k =
+    0.17) the wake cuts the circulatory lift to 0.78 and the added mass is the smaller
+    term; the verdict says so (it said "halves" and "dominated by its added-mass term"
+    whatever the numbers), and quotes no mesh error off the study's case."""
+    import dragonwing as dw
+
+    cfg = dw.as_config({"discretisation": {"nx": 5, "ny": 3}, "air": {"inflow_speed": 40.0},
+                        "uvlm": {"chordwise_panels": 2, "spanwise_panels": 6}})  # fmt: skip
+    res = uvlm_lift.compute(cfg)
+    s = res.summary
+    assert s["eq31_added_mass_rms_over_circulatory_rms"] < 1 and "halves" not in res.verdict
+    assert f"to |C(k)| = {s['theodorsen_abs_mode1']:.2f} of its quasi" in res.verdict
+    assert "the smaller one" in res.verdict and "dominated" not in res.verdict
+    assert "mesh_error_of_peak_ratio" not in s and "Mesh error" not in res.verdict

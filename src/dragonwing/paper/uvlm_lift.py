@@ -148,12 +148,18 @@ def compute(config: Config | None = None) -> UvlmLiftComparison:
         f"lattice's on the same response (mode(s) {', '.join(str(m + 1) for m in s['modes'])}; "
         f"the histories differ by "
         f"{s['rms_difference_to_eq31_rms']:.0%} rms). Why: at the first mode's reduced "
-        f"frequency k = {s['reduced_frequency_mode1']:.2g} the wake halves the circulatory "
-        f"lift (|C(k)| = {s['theodorsen_abs_mode1']:.2f}) and the aspect ratio "
-        f"{s['aspect_ratio']:.2g} lowers it further (Helmbold: "
-        f"{s['helmbold_over_2pi']:.2f} of 2 pi), but Eq. 31 is dominated by its added-mass "
-        f"term ({s['eq31_added_mass_rms_over_circulatory_rms']:.1f} times the circulatory "
-        f"one, rms), which the finite span cuts less."
+        f"frequency k = {s['reduced_frequency_mode1']:.2g} the wake cuts the circulatory "
+        f"lift to |C(k)| = {s['theodorsen_abs_mode1']:.2f} of its quasi-steady value and the "
+        f"aspect ratio {s['aspect_ratio']:.2g} lowers it further (Helmbold: "
+        f"{s['helmbold_over_2pi']:.2f} of 2 pi), "
+    )
+    am = s["eq31_added_mass_rms_over_circulatory_rms"]
+    verdict += (  # the added mass: the larger term of Eq. 31 at the paper's k = 4
+        f"but Eq. 31 is dominated by its added-mass term ({am:.1f} times the circulatory "
+        "one, rms), which the finite span cuts less."
+        if am > 1
+        else f"and Eq. 31's added-mass term is the smaller one ({am:.2g} times the "
+        "circulatory one, rms)."
     )
     mesh = (s["chordwise_panels"], s["spanwise_panels"])
     if mesh == DEFAULT_MESH and s["modes"] == [0] and ratio and _paper_case(cfg):
