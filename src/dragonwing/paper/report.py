@@ -562,6 +562,11 @@ def _uvlm_markdown(cmp: uvlm_lift.UvlmLiftComparison, modes) -> list[str]:
         "",
         _md_table(["quantity", "value"], rows),
         "",
+        "C(k) is Theodorsen's function H1(k) / (H1(k) + i H0(k)) of the Hankel functions of "
+        "the second kind (Theodorsen 1935, NACA Report 496), Helmbold's slope 2 pi A / (2 + "
+        "sqrt(A^2 + 4)) of an unswept thin wing of aspect ratio A (Helmbold 1942); both "
+        "sources unverified here (`dragonwing.aero.uvlm.analytic`).",
+        "",
         "The mesh trend of the peak ratio (the impact's mesh study, `docs/uvlm.md`: the "
         "default configuration, 40 steps per period, where the steps are converged to "
         "0.2 %):",
