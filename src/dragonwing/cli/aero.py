@@ -33,6 +33,8 @@ UVLM_FLAGS: dict[str, tuple[str, type, tuple[str, str], str]] = {
     "uv_core": ("--core-radius", float, ("uvlm", "core_radius"),
                 "vortex core radius / mean chord [-] (0: singular)"),
     "uv_wake": ("--wake", str, ("uvlm", "wake"), "free or prescribed (the stream alone)"),
+    "uv_trailing": ("--trailing", str, ("uvlm", "trailing"),
+                    "latest shed vortex: chord (U dt / 4 along it) or relative (to the air)"),
 }  # fmt: skip
 
 

@@ -65,6 +65,8 @@ FLAP_FLAGS: dict[str, tuple[str, type, tuple[str, str], str]] = {
     "fl_uv_tolerance": ("--coupling-tolerance", float, ("uvlm", "coupling_tolerance"),
                         "UVLM coupling: relative change of eta ending a step"),
     "fl_uv_wake": ("--wake", str, ("uvlm", "wake"), "UVLM wake: free or prescribed"),
+    "fl_uv_trailing": ("--trailing", str, ("uvlm", "trailing"),
+                       "UVLM latest shed vortex: chord (U dt / 4) or relative (to the air)"),
     "fl_uv_wake_rows": ("--wake-rows", int, ("uvlm", "wake_rows"), "most UVLM wake rings per row"),
     "fl_uv_core": ("--core-radius", float, ("uvlm", "core_radius"),
                    "UVLM vortex core radius / mean chord [-]"),

@@ -15,7 +15,8 @@ from the trailing edge every step (:class:`~dragonwing.aero.uvlm.solver.Stepper`
 flow starts impulsively at t = 0 without the start's added-mass impulse,
 ``initial_gamma = "first"``). The trailing-edge rings reach U_te dt / 4 beyond the edge,
 U_te the span-mean speed of the rigid trailing edge relative to the air at that step
-(Katz & Plotkin §13.8's 0.2-0.3 of the step's travel; section unverified).
+(Katz & Plotkin §13.8's 0.2-0.3 of the step's travel; section unverified); with
+``uvlm.trailing = "relative"`` each edge point's ring ends at (V - v_TE) dt / 4 from it.
 
 The elastic wing (``flapping.rigid = false``) obeys the modal equations of
 :mod:`.periodic` in the moving frame,
@@ -168,6 +169,7 @@ def march(
     wake_rows: int = 400,
     core: float = 0.0,
     wake: str = "prescribed",
+    trailing: str = "chord",
     tolerance: float = 1e-8,
     panel_chord: float | None = None,
     key: tuple = ("uvlm.steps_per_cycle", None),
@@ -204,8 +206,8 @@ def march(
     frozen : bool
         The coupled path with the modes held at zero (eta = 0 whatever the loads): must
         equal the rigid wing (a test of the coupling's bookkeeping).
-    wake_rows, core, wake
-        As :class:`~dragonwing.aero.uvlm.solver.Stepper`.
+    wake_rows, core, wake, trailing
+        As :class:`~dragonwing.aero.uvlm.solver.Stepper` and ``uvlm.trailing``.
     tolerance : float
         Relative change of eta_{n+1} that ends a step's coupling passes.
     panel_chord : float, optional
@@ -226,14 +228,14 @@ def march(
             wing, kin, grid, v_inf, density, dt, steps, damping_ratio=damping_ratio,
             elastic=elastic, rotating_frame_terms=rotating_frame_terms, initial=initial,
             frozen=frozen, wake_rows=wake_rows, core=core, wake=wake, tolerance=tolerance,
-            panel_chord=panel_chord, key=key, keep=keep,
+            panel_chord=panel_chord, key=key, keep=keep, trailing=trailing,
         )  # fmt: skip
 
 
 def _march(
     wing, kin, grid, v_inf, density, dt, steps, *, damping_ratio, elastic,
     rotating_frame_terms, initial, frozen, wake_rows, core, wake, tolerance, panel_chord,
-    key, keep,
+    key, keep, trailing,
 ) -> UvlmMarch:  # fmt: skip
     """:func:`march`, in the kernel of its run."""
     modes = wing.modes
@@ -302,7 +304,8 @@ def _march(
 
     def solve(k, u, v):
         p, vel = surface(k, u, v)
-        step = stepper.solve(p, vel, stepper.geometry(p, offsets[k]), kutta_joukowski=False)
+        off = offsets[k] if trailing == "chord" else 0.25 * dt * (v_inf - vel[-1])
+        step = stepper.solve(p, vel, stepper.geometry(p, off), kutta_joukowski=False)
         if not elastic:
             return step, None, vel
         fz = step.panel_force.reshape(-1, 3) @ frames[k][:, 2]  # plate-normal components
@@ -481,7 +484,7 @@ def flap_uvlm(
     cycles = int(uv.cycles)
     steps = cycles * n_c
     core = uv.core_radius * m.mean_chord
-    common = {"wake_rows": uv.wake_rows, "core": core, "wake": uv.wake,
+    common = {"wake_rows": uv.wake_rows, "core": core, "wake": uv.wake, "trailing": uv.trailing,
               "panel_chord": m.panel_chord, "key": key}  # fmt: skip
     rot, H = fl.rotating_frame_terms, fl.harmonics
     keep = [] if wake_frames is None else [steps - n_c + j for j in wake_steps(wake_frames, n_c)]

@@ -9,10 +9,12 @@ from ..errors import ParameterError
 from .checks import bounded, choice, integer, optional
 from .defaults import _f, _Section
 
-__all__ = ["MAX_UVLM_PANELS", "MAX_WAKE_STRETCH", "UVLM_WAKES", "Uvlm"]
+__all__ = ["MAX_UVLM_PANELS", "MAX_WAKE_STRETCH", "UVLM_TRAILING", "UVLM_WAKES", "Uvlm"]
 
 #: Wake models of the vortex lattice (``uvlm.wake``).
 UVLM_WAKES = ("free", "prescribed")
+#: Placements of the latest shed vortex (``uvlm.trailing``; docs/uvlm_comparison.md).
+UVLM_TRAILING = ("chord", "relative")
 #: Most panels of a vortex lattice (its matrix is dense: panels^2 doubles).
 MAX_UVLM_PANELS = 4096
 #: Largest free-stream travel per step over the chordwise panel length, U dt / dc: the
@@ -48,6 +50,14 @@ class Uvlm(_Section):
     wake : {"free", "prescribed"}
         Wake corners moved by the local velocity (the wing's and the wake's induced
         velocity added to the stream) or by the free stream alone.
+    trailing : {"chord", "relative"}
+        Where the trailing-edge rings end, the latest shed vortex: ``"chord"`` a quarter of
+        the free stream's travel U dt beyond the edge along the last panels' chord;
+        ``"relative"`` a quarter of the edge's travel relative to the air, (V - v_TE) dt / 4
+        (PteraSoftware's placement, Galilean invariant; docs/uvlm_comparison.md). They
+        differ where the edge moves across the chord (the impact's bending, flapping), by
+        a first-order error in dt: the flapping wing's mean lift at 15 deg by 3.7 %, the
+        fixed wing's by 0.1 %, the impact's peak ratio by 1e-9.
     cycles : int
         On ``dragonwing flap``: flapping cycles marched from the start; the last is
         reported, the mean lift of each beside it (its convergence).
@@ -67,6 +77,9 @@ class Uvlm(_Section):
     wake_rows: int = _f(400, integer(1, 100_000), "most wake rings per span station")
     core_radius: float = _f(0.0, bounded(0.0, 1.0), "vortex core radius / mean chord [-]")
     wake: str = _f("prescribed", choice(*UVLM_WAKES), "wake: free or prescribed (stream only)")
+    trailing: str = _f(
+        "chord", choice(*UVLM_TRAILING), "latest shed vortex: chord (U dt/4) or relative"
+    )
     cycles: int = _f(3, integer(1, 1000), "flap: flapping cycles marched (the last reported)")
     coupling_tolerance: float = _f(
         1e-8, bounded(1e-14, 1e-2), "flap: relative change of eta ending a step's coupling"

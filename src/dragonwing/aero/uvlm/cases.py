@@ -191,6 +191,7 @@ def fixed_wing(
         h = simulate(
             m.points, np.zeros_like(m.points), t, v_inf, air.density,
             wake_rows=u.wake_rows, core=core, wake=u.wake, moment_point=m.points[0, 0],
+            trailing=u.trailing,
         )  # fmt: skip
     e_d = v_inf / air.inflow_speed
     qs = 0.5 * air.density * air.inflow_speed**2 * m.area
@@ -364,7 +365,8 @@ def impact(config: Config, solution) -> Impact:
     # no Kutta-Joukowski segment forces: the impact reports the Bernoulli lift alone, and
     # the segments' velocities (the wake's at every bound segment) were half of its time
     h = simulate(pts, vel, t, v_inf, air.density, wake_rows=u.wake_rows, core=core, wake=u.wake,
-                 kutta_joukowski=False, moment_point=m.points[0, 0])  # fmt: skip
+                 kutta_joukowski=False, moment_point=m.points[0, 0],
+                 trailing=u.trailing)  # fmt: skip
     lift = -h.force[:, 2]
     eq31 = lift_history(
         _Modes(solution, k), t, air.inflow_speed, air.density, config.lift.chord,
