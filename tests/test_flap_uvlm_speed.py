@@ -206,3 +206,32 @@ def test_numba_run_equals_numpy_run_of_a_flap_march():
     for name in ("lift", "thrust", "tip_deflection"):
         x, y = getattr(a, name), getattr(b, name)
         assert np.max(np.abs(x - y)) <= 1e-12 * np.max(np.abs(x)), name
+
+
+def test_animate_flap_without_the_rigid_wing_draws_no_rigid_curve(tmp_path, capsys, monkeypatch):
+    """`animate --flap --rigid-reference false`: the GIF is written whole (3 frames) from
+    frames whose ``lift_rigid`` is None (no rigid curve in the lift panel); the default's
+    frames carry it."""
+    from PIL import Image
+
+    from dragonwing.cli.app import main
+    from dragonwing.viz import flapping as viz_flapping
+
+    seen = []
+    real = viz_flapping.flap_frames
+
+    def spy(*args, **kwargs):
+        frames = real(*args, **kwargs)
+        seen.append(frames.lift_rigid is None)
+        return frames
+
+    monkeypatch.setattr(viz_flapping, "flap_frames", spy)
+    base = ["animate", "--flap", "--nx", "4", "--ny", "3", "--frames", "3", "--harmonics", "4",
+            "--stroke-amplitude", "30", "--json"]  # fmt: skip
+    for name, flag in (("alone", ["--rigid-reference", "false"]), ("beside", [])):
+        out = tmp_path / f"{name}.gif"
+        assert main([*base, "--out", str(out), *flag]) == 0, capsys.readouterr().err
+        capsys.readouterr()
+        with Image.open(out) as im:
+            assert im.n_frames == 3
+    assert seen == [True, False]
