@@ -83,24 +83,12 @@ from dragonwing.aero.uvlm import biot_savart as bs  # noqa: E402
 from dragonwing.aero.uvlm import simulate, steady  # noqa: E402
 from dragonwing.aero.uvlm.analytic import heave_lift, helmbold, theodorsen  # noqa: E402
 from dragonwing.aero.uvlm.geometry import flat_grid  # noqa: E402
+from dragonwing.plate.planform import Rectangle  # noqa: E402
 
 _HAS_NUMBA = importlib.util.find_spec("numba") is not None
 RHO = 1.225  # [kg/m^3]
 SPEED = 10.0  # [m/s]
 CHORD = 1.0  # [m]
-
-
-class _Rectangle:
-    """The planform interface of dragonwing.aero.uvlm.geometry.flat_grid: span ``length``."""
-
-    def __init__(self, length: float) -> None:
-        self.length = length
-
-    def leading_edge(self, x):
-        return 0.0 * np.asarray(x)
-
-    def chord(self, x):
-        return CHORD + 0.0 * np.asarray(x)
 
 
 # ----------------------------------------------------------------------------- dragonwing
@@ -124,7 +112,7 @@ def dw_run(
     default) or on the edge's path relative to the air (``"relative"``, PteraSoftware's)."""
     nc, ns = case["chordwise"], case["spanwise"]
     span = case["aspect_ratio"] * CHORD
-    p0 = flat_grid(_Rectangle(span), nc, ns)
+    p0 = flat_grid(Rectangle(span, CHORD), nc, ns)
     dt, nt = case["dt"], case["steps"]
     v_inf, e_l = _dw_frame(case["alpha"])
     t = np.arange(nt) * dt
@@ -156,7 +144,7 @@ def dw_run(
 
 def dw_steady(case: dict) -> float:
     span = case["aspect_ratio"] * CHORD
-    p0 = flat_grid(_Rectangle(span), case["chordwise"], case["spanwise"])
+    p0 = flat_grid(Rectangle(span, CHORD), case["chordwise"], case["spanwise"])
     v_inf, e_l = _dw_frame(case["alpha"])
     h = steady(p0, v_inf, RHO, 1000.0 * span)
     return float(h.force[0] @ e_l / (0.5 * RHO * SPEED**2 * span * CHORD))

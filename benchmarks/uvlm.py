@@ -67,17 +67,7 @@ from dragonwing.aero.uvlm import biot_savart as bs
 from dragonwing.aero.uvlm import simulate, solver, steady
 from dragonwing.aero.uvlm.analytic import helmbold, wagner
 from dragonwing.aero.uvlm.geometry import flat_grid
-
-
-class _Rectangle:
-    def __init__(self, length: float) -> None:
-        self.length = length
-
-    def leading_edge(self, x):
-        return 0.0 * np.asarray(x)
-
-    def chord(self, x):
-        return 1.0 + 0.0 * np.asarray(x)
+from dragonwing.plate.planform import Rectangle
 
 
 def timed(func, repeats: int) -> dict:
@@ -125,7 +115,7 @@ def kernel_calls(repeats: int, tiny: bool) -> dict:
 def heave_case(nc: int = 4, ns: int = 16, steps: int = 73):
     """A rigid AR 4 wing at 5 deg heaving h0 = 0.1 c, T = 24 dt, dt = dc / U (the case of
     benchmarks/pterasoftware.py), prescribed wake, both loads."""
-    p0 = flat_grid(_Rectangle(4.0), nc, ns)
+    p0 = flat_grid(Rectangle(4.0, 1.0), nc, ns)
     dt = 1.0 / nc / 10.0
     t = np.arange(steps) * dt
     w = 2.0 * math.pi / (24 * dt)
@@ -217,7 +207,7 @@ def wagner_trend(ars, nc: int = 4) -> dict:
     phi = wagner(s)
     out = {}
     for ar in ars:
-        p = flat_grid(_Rectangle(ar), nc, round(ar * nc / 2))
+        p = flat_grid(Rectangle(ar, 1.0), nc, round(ar * nc / 2))
         t = np.arange(17) * 0.25
         h = simulate(p, np.zeros_like(p), t, v, 1.0, wake_rows=1000, wake="prescribed",
                      kutta_joukowski=False)  # fmt: skip
@@ -287,7 +277,7 @@ def limits(tiny: bool) -> dict:
     out: dict = {"load": {"load_average_before": list(os.getloadavg())}}
 
     def slope(ar, nc, ns):
-        h = steady(flat_grid(_Rectangle(ar), nc, ns), v, 1.0, 1e3)
+        h = steady(flat_grid(Rectangle(ar, 1.0), nc, ns), v, 1.0, 1e3)
         return h, float(h.force[0] @ e / (0.5 * ar) / a)
 
     meshes = [(2, 8), (4, 16)] if tiny else [(4, 16), (8, 32), (16, 32)]
@@ -328,7 +318,7 @@ def limits(tiny: bool) -> dict:
         for sub in (subs[:2] if tiny else subs)
     }
     start = {}
-    p = flat_grid(_Rectangle(4.0), 4, 8)
+    p = flat_grid(Rectangle(4.0, 1.0), 4, 8)
     for r in (0.5, 1.0) if tiny else (0.25, 0.5, 1.0, 2.0, 3.0):
         dt = 0.25 * r
         t = np.arange(math.ceil(6.0 / dt) + 1) * dt
@@ -345,7 +335,7 @@ def limits(tiny: bool) -> dict:
         ).summary["lift_slope_per_rad"]
         for rows in (40, 100, 400, 4000)
     }
-    p = flat_grid(_Rectangle(4.0), 4, 8)
+    p = flat_grid(Rectangle(4.0, 1.0), 4, 8)
     t = np.arange(13) * 0.25
     base = simulate(p, np.zeros_like(p), t, v, 1.0, wake_rows=100, wake="prescribed")
     free = simulate(p, np.zeros_like(p), t, v, 1.0, wake_rows=100, wake="free", core=0.02)

@@ -25,23 +25,13 @@ import numpy as np
 from dragonwing.aero.uvlm import simulate
 from dragonwing.aero.uvlm.analytic import heave_lift, pitch_lift
 from dragonwing.aero.uvlm.geometry import flat_grid
-
-
-class _Rectangle:
-    def __init__(self, length: float) -> None:
-        self.length = length
-
-    def leading_edge(self, x):
-        return 0.0 * np.asarray(x)
-
-    def chord(self, x):
-        return 1.0 + 0.0 * np.asarray(x)
+from dragonwing.plate.planform import Rectangle
 
 
 def oscillate(motion, ar, nc, ns, k=0.5236, sub=1, cycles=3, axis=0.25):
     """(Bernoulli, Kutta-Joukowski) complex lift per span over Theodorsen's, and the
     wall time [s]."""
-    p0 = flat_grid(_Rectangle(ar), nc, ns)
+    p0 = flat_grid(Rectangle(ar, 1.0), nc, ns)
     omega = 2.0 * k
     period = 2 * math.pi / omega
     spc = max(4, round(period * nc * sub))

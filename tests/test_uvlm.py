@@ -20,27 +20,15 @@ from dragonwing.aero.uvlm.biot_savart import induced_velocity, unit_velocities
 from dragonwing.aero.uvlm.geometry import flat_grid, lattice
 from dragonwing.cli import main
 from dragonwing.errors import ParameterError
+from dragonwing.plate.planform import Rectangle
 
 ALPHA = math.radians(5.0)
 V_INF = np.array([0.0, math.cos(ALPHA), math.sin(ALPHA)])
 E_LIFT = np.array([0.0, -math.sin(ALPHA), math.cos(ALPHA)])
 
 
-class _Rectangle:
-    """A chord-1 rectangle of span ``length`` (the planform interface flat_grid reads)."""
-
-    def __init__(self, length: float, chord: float = 1.0) -> None:
-        self.length, self.c = length, chord
-
-    def leading_edge(self, x):
-        return 0.0 * np.asarray(x)
-
-    def chord(self, x):
-        return self.c + 0.0 * np.asarray(x)
-
-
 def _grid(ar: float, nc: int = 4) -> np.ndarray:
-    return flat_grid(_Rectangle(ar), nc, round(ar * nc / 2))
+    return flat_grid(Rectangle(ar, 1.0), nc, round(ar * nc / 2))
 
 
 def _cl(force, ar: float) -> float:
@@ -98,7 +86,7 @@ def test_wagner_integral_against_jones_and_the_limits():
 def steady_slopes() -> dict[float, float]:
     out = {}
     for ar in (4.0, 8.0):
-        h = steady(flat_grid(_Rectangle(ar), 4, int(4 * ar)), V_INF, 1.0, 1e3)  # square
+        h = steady(flat_grid(Rectangle(ar, 1.0), 4, int(4 * ar)), V_INF, 1.0, 1e3)  # square
         out[ar] = _cl(h.force[0], ar) / ALPHA
     return out
 
@@ -277,12 +265,12 @@ def test_bad_input_one_line_exit_2(capsys, tmp_path, monkeypatch, argv, name):
 
 
 def test_a_mesh_the_planform_cannot_take():
-    class Pinched(_Rectangle):  # no chord over the outer half of the span
-        def chord(self, x):
+    class Pinched(Rectangle):  # no chord over the outer half of the span
+        def chord(self, x, order: int = 0):
             return np.where(np.asarray(x) > 0.5, 0.0, 1.0)
 
     with pytest.raises(ParameterError, match="uvlm.spanwise_panels"):
-        flat_grid(Pinched(1.0), 2, 4)
+        flat_grid(Pinched(1.0, 1.0), 2, 4)
 
 
 def test_api_refuses_what_it_would_ignore(tmp_path):
@@ -325,7 +313,7 @@ def test_paper_comparison_says_by_how_much_and_why():
 def test_mesh_and_wake_length_convergence_trends():
     """Steady AR 4: C_L's change halves (or better) with each halving of the panels, and
     with the wake's length (10, 25, 100, 1000 chords) it converges monotonically."""
-    cl = [_cl(steady(flat_grid(_Rectangle(4.0), n, 4 * n), V_INF, 1.0, 1e3).force[0], 4.0)
+    cl = [_cl(steady(flat_grid(Rectangle(4.0, 1.0), n, 4 * n), V_INF, 1.0, 1e3).force[0], 4.0)
           for n in (2, 4, 8)]  # fmt: skip
     assert abs(cl[2] - cl[1]) < 0.6 * abs(cl[1] - cl[0])
     p = _grid(4.0)

@@ -19,6 +19,7 @@ from dragonwing.aero.uvlm import biot_savart as bs
 from dragonwing.aero.uvlm import simulate, solver
 from dragonwing.aero.uvlm.geometry import flat_grid, incidence, lattice
 from dragonwing.errors import ParameterError
+from dragonwing.plate.planform import Rectangle
 
 HAS_NUMBA = importlib.util.find_spec("numba") is not None
 needs_numba = pytest.mark.skipif(not HAS_NUMBA, reason="numba is not installed")
@@ -30,17 +31,6 @@ def kernel():
     before = bs._state["choice"]
     yield bs.set_kernel
     bs.set_kernel(before)
-
-
-class _Rectangle:
-    def __init__(self, length: float) -> None:
-        self.length = length
-
-    def leading_edge(self, x):
-        return 0.0 * np.asarray(x)
-
-    def chord(self, x):
-        return 1.0 + 0.0 * np.asarray(x)
 
 
 def _cloud():
@@ -76,7 +66,7 @@ def test_numba_kernel_equals_numpy(kernel, core):
 @needs_numba
 def test_numba_run_equals_numpy_run(kernel):
     """A whole run (deforming grid, free wake, both loads) on either kernel."""
-    p0 = flat_grid(_Rectangle(3.0), 2, 5)
+    p0 = flat_grid(Rectangle(3.0, 1.0), 2, 5)
     t = np.arange(9) * 0.1
     pts = np.broadcast_to(p0, (t.size, *p0.shape)).copy()
     pts[..., 2] = 0.05 * np.sin(4.0 * t)[:, None, None] * (p0[..., 0] / 3.0) ** 2
@@ -144,7 +134,7 @@ def _d_rotation(angle: float) -> np.ndarray:
 def test_influence_matrix_is_rigid_invariant():
     """The normal-wash matrix of a rotated and moved lattice is the original's (the
     property the reuse of its factors rests on), computed from scratch for each."""
-    p0 = flat_grid(_Rectangle(2.0), 3, 6)
+    p0 = flat_grid(Rectangle(2.0, 1.0), 3, 6)
     p1 = p0 @ _rotation(0.7).T + np.array([0.3, -0.2, 0.5])
     E = incidence(3, 6)
     A0 = solver._influence(lattice(p0, 0.05), 0.0, E)
@@ -163,7 +153,7 @@ def test_influence_matrix_is_rigid_invariant():
 
 def _flapping(nt: int = 12):
     """A rigid 2 x 6 wing flapping about its root chord, and its grid velocity."""
-    p0 = flat_grid(_Rectangle(3.0), 2, 6)
+    p0 = flat_grid(Rectangle(3.0, 1.0), 2, 6)
     t = np.arange(nt) * 0.05
     phi = 0.4 * np.sin(3.0 * t)
     dphi = 1.2 * np.cos(3.0 * t)
@@ -177,7 +167,7 @@ def test_rigid_motion_factors_once(monkeypatch, motion):
     if motion == "flap":
         pts, vel, t = _flapping()
     else:
-        p0 = flat_grid(_Rectangle(3.0), 2, 6)
+        p0 = flat_grid(Rectangle(3.0, 1.0), 2, 6)
         t = np.arange(12) * 0.05
         pts = np.broadcast_to(p0, (t.size, *p0.shape)).copy()
         shape = 1.0 if motion == "heave" else (p0[..., 0] / 3.0) ** 2

@@ -19,26 +19,16 @@ from dragonwing.aero.uvlm import simulate, steady
 from dragonwing.aero.uvlm.analytic import heave_lift, pitch_lift, theodorsen
 from dragonwing.aero.uvlm.geometry import flat_grid, lattice, segments
 from dragonwing.cli import main
+from dragonwing.plate.planform import Rectangle
 
 K = 0.5236  # omega c / 2U: 24 steps per period at dt = dc / U with 4 chordwise panels
-
-
-class _Rectangle:
-    def __init__(self, length: float) -> None:
-        self.length = length
-
-    def leading_edge(self, x):
-        return 0.0 * np.asarray(x)
-
-    def chord(self, x):
-        return 1.0 + 0.0 * np.asarray(x)
 
 
 def _oscillate(motion: str, ar: float, nc: int, ns: int, cycles: int = 2):
     """(Bernoulli, Kutta-Joukowski) complex lift per span over Theodorsen's of a chord-1
     rectangle heaving (0.01 c) or pitching (0.01 rad about the quarter chord), rho = U =
     1, dt = dc / U, the last cycle fitted; and the run's history."""
-    p0 = flat_grid(_Rectangle(ar), nc, ns)
+    p0 = flat_grid(Rectangle(ar, 1.0), nc, ns)
     omega = 2.0 * K
     period = 2 * math.pi / omega
     spc = round(period * nc)
@@ -111,7 +101,7 @@ def test_the_force_is_the_rate_of_change_of_the_impulse(dt):
     (3/2 of the last step's minus 1/2 of the one before), to 1e-4: at U dt = dc and at
     U dt = dc / 4, where the trailing ring is shorter than the panel. Before the fix the
     lift was 15 % (U dt = dc) and 23 % (dc / 4) off it."""
-    p0 = flat_grid(_Rectangle(4.0), 2, 4)
+    p0 = flat_grid(Rectangle(4.0, 1.0), 2, 4)
     n, omega = 14, 1.0472
     t = np.arange(n) * dt
     pts = np.broadcast_to(p0, (n, *p0.shape)).copy()
@@ -154,7 +144,7 @@ def test_moment_centre_of_pressure_and_moment_point():
     moment about another point is M + (o - o') x F."""
     a = math.radians(5.0)
     v = np.array([0.0, math.cos(a), math.sin(a)])
-    p = flat_grid(_Rectangle(8.0), 4, 16)
+    p = flat_grid(Rectangle(8.0, 1.0), 4, 16)
     h = steady(p, v, 1.0, 1e3)
     f, mo = h.force[0], h.moment[0]
     y_cp = mo[0] / f[2]  # M_x = sum y f_z on the flat wing (z = 0)
