@@ -151,10 +151,9 @@ def _write_lift_outputs(res, args: argparse.Namespace, fmt: str | None, data: di
         data["plot_file"] = args.plot
         text += f"\n\nplot written to {args.plot}"
     if args.out:
-        from ..studies.runner import write_netcdf
+        from .viz import write_dataset
 
-        write_netcdf(res.to_xarray(), args.out)
-        data["out_file"] = args.out
+        write_dataset(res, args.out, data)
         text += f"\n{'' if text else chr(10)}histories and wake written to {args.out}"
     return text
 

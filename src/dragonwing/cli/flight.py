@@ -115,7 +115,7 @@ def cmd_flap(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
         return _list_presets()
     cfg = _with_flags(cfg, args)
     inputs = (getattr(args, "config", None), cfg.flapping.file, cfg.plate.outline)
-    from .viz import check_plot_and_dataset
+    from .viz import check_plot_and_dataset, write_dataset
 
     fmt = check_plot_and_dataset(args.plot, args.out, inputs, args.overwrite, "flap")
     res = flap(cfg)
@@ -158,10 +158,7 @@ def cmd_flap(cfg: Config, args: argparse.Namespace) -> tuple[dict, str]:
         data["plot_file"] = args.plot
         text += f"\n\nplot written to {args.plot}"
     if args.out:
-        from ..studies.runner import write_netcdf
-
-        write_netcdf(res.to_xarray(), args.out)
-        data["out_file"] = args.out
+        write_dataset(res, args.out, data)
         text += f"\ntime series written to {args.out}"
     return data, text
 

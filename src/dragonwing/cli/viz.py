@@ -81,6 +81,15 @@ def check_plot_and_dataset(
     return fmt
 
 
+def write_dataset(result, path: str, data: dict) -> None:
+    """Write ``result.to_xarray()`` to the netCDF file ``path`` (``--out``, checked by
+    :func:`check_plot_and_dataset`) and record it as ``data["out_file"]``."""
+    from ..studies.runner import write_netcdf
+
+    write_netcdf(result.to_xarray(), path)
+    data["out_file"] = path
+
+
 def write_figure(fig, path: str, dpi: int = 110, flag: str = "--plot", **savefig) -> None:
     """Save a matplotlib figure to ``path`` in the format of its extension, whole or not
     at all, and close the figure."""
